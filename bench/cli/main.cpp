@@ -1,0 +1,23 @@
+// rappids-bench: the harness's command-line entry point.
+#include <exception>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "bench/cli/commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rappids-bench: batch benchmark harness for the RAPPIDS planner in procedural forests"};
+  app.require_subcommand(1);
+  rappids::cli::add_scene_command(app);
+  rappids::cli::add_render_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "rappids-bench: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

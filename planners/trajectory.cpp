@@ -1,0 +1,2 @@
+#include "planners/trajectory.hpp"
+// (implementation pending)

@@ -1,0 +1,13 @@
+# scenes/: the world. Embree's headers are confined to this folder's .cpp files.
+
+# The camera data model the planner also uses (header-only, no Embree).
+add_library(rappids_camera_model INTERFACE)
+target_include_directories(rappids_camera_model INTERFACE ${PROJECT_SOURCE_DIR})
+target_link_libraries(rappids_camera_model INTERFACE Eigen3::Eigen)
+
+add_library(rappids_scenes
+  forest.cpp
+)
+target_include_directories(rappids_scenes PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen
+                      PRIVATE embree PNG::PNG ZLIB::ZLIB OpenMP::OpenMP_CXX)

@@ -1,0 +1,70 @@
+#pragma once
+// The depth camera's data model, shared by the renderer (scenes/) and the
+// planner (planners/). Header-only and free of Embree: the planner links this
+// and nothing else of scenes/.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace rappids {
+
+/// Pinhole intrinsics of a depth camera in the optical frame C
+/// (x right, y down, z forward). Defaults: Intel D435i at 640x480.
+struct PinholeIntrinsics {
+  int width = 640;          ///< image width [px]
+  int height = 480;         ///< image height [px]
+  double fx = 386.0;        ///< focal length along x [px]
+  double fy = 386.0;        ///< focal length along y [px]
+  double cx = 320.0;        ///< principal point x [px]
+  double cy = 240.0;        ///< principal point y [px]
+  double min_range = 0.1;   ///< nearest z-depth the sensor reports [m]
+  double max_range = 10.0;  ///< farthest z-depth the sensor reports [m]
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const {
+    auto bad = [](const char* f, double v) {
+      throw std::invalid_argument(std::string("PinholeIntrinsics.") + f +
+                                  " is invalid: " + std::to_string(v));
+    };
+    if (!(width > 0)) bad("width", width);
+    if (!(height > 0)) bad("height", height);
+    if (!(fx > 0)) bad("fx", fx);
+    if (!(fy > 0)) bad("fy", fy);
+    if (!(cx == cx)) bad("cx", cx);
+    if (!(cy == cy)) bad("cy", cy);
+    if (!(min_range > 0)) bad("min_range", min_range);
+    if (!(max_range > min_range)) bad("max_range", max_range);
+  }
+
+  /// Point in C at z-depth `depth` seen through pixel coordinates (u, v)
+  /// (continuous; pixel centres are at integer + 0.5).
+  Eigen::Vector3d back_project(double u, double v, double depth) const {
+    return {depth * (u - cx) / fx, depth * (v - cy) / fy, depth};
+  }
+  /// Continuous pixel coordinates of a point in C (z > 0).
+  Eigen::Vector2d project(const Eigen::Vector3d& p_C) const {
+    return {fx * p_C.x() / p_C.z() + cx, fy * p_C.y() / p_C.z() + cy};
+  }
+};
+
+/// A z-depth image: row-major uint16 millimetres, 0 meaning no return,
+/// as RealSense cameras deliver them. Pixel (col, row) covers
+/// [col, col+1) x [row, row+1) in continuous pixel coordinates.
+struct DepthImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint16_t> mm;  ///< width*height values, row-major
+
+  DepthImage() = default;
+  DepthImage(int w, int h) : width(w), height(h), mm(static_cast<std::size_t>(w) * h, 0) {}
+
+  std::uint16_t at(int col, int row) const { return mm[static_cast<std::size_t>(row) * width + col]; }
+  std::uint16_t& at(int col, int row) { return mm[static_cast<std::size_t>(row) * width + col]; }
+  /// Depth in metres, 0 for no return.
+  double depth_m(int col, int row) const { return at(col, row) * 1e-3; }
+};
+
+}  // namespace rappids

@@ -42,9 +42,21 @@ include(GoogleTest)
 function(rappids_add_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "RAPPIDS_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+                       PROPERTIES ENVIRONMENT "RAPPIDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()
+
+# rappids_add_tests_in(<dir> LIBS ...): every <dir>/test_*.cpp becomes its
+# own test executable named after the file, so each builds on its own.
+function(rappids_add_tests_in dir)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  file(GLOB tests CONFIGURE_DEPENDS ${dir}/test_*.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    rappids_add_test(${name} SOURCES ${src} LIBS ${T_LIBS})
+  endforeach()
 endfunction()
 
 # Provenance baked into the binaries (commit at configure time is refreshed

@@ -1,10 +1,24 @@
 # bench/: the harness. bench/sim is the simulated vehicle, bench/cli the
 # rappids-bench executable, bench/micro the Google Benchmark kernels.
-add_executable(rappids-bench
-  cli/main.cpp
-  cli/cmd_scene.cpp
-  cli/cmd_render.cpp
-)
+add_subdirectory(sim)
+
+# The rappids-bench executable: one cmd_<name>.cpp per subcommand.
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(rappids-bench ${cli_sources})
 target_include_directories(rappids-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids-bench PRIVATE rappids_scenes rappids_planners rappids_metrics
+target_link_libraries(rappids-bench PRIVATE rappids_scenes rappids_planners rappids_metrics rappids_sim
                       rappids_build_info CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+# Google Benchmark kernels: every micro/bm_*.cpp linked into one executable.
+file(GLOB micro_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/bm_*.cpp)
+if(micro_sources)
+  add_executable(rappids_micro ${micro_sources})
+  target_include_directories(rappids_micro PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(rappids_micro PRIVATE rappids_scenes rappids_planners rappids_sim
+                        benchmark::benchmark_main OpenMP::OpenMP_CXX)
+endif()
+
+# Tests of the CLI and the harness (they may run the rappids-bench binary,
+# whose path they get from RAPPIDS_BINARY_DIR).
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
+                     LIBS rappids_scenes rappids_planners rappids_metrics rappids_sim nlohmann_json::nlohmann_json)

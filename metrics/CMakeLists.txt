@@ -1,3 +1,7 @@
 # metrics/: records, aggregation, statistics, reports.
-add_library(rappids_metrics INTERFACE)
-target_include_directories(rappids_metrics INTERFACE ${PROJECT_SOURCE_DIR})
+file(GLOB metrics_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rappids_metrics ${metrics_sources})
+target_include_directories(rappids_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rappids_metrics PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_metrics)

@@ -5,9 +5,10 @@ add_library(rappids_camera_model INTERFACE)
 target_include_directories(rappids_camera_model INTERFACE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rappids_camera_model INTERFACE Eigen3::Eigen)
 
-add_library(rappids_scenes
-  forest.cpp
-)
+file(GLOB scenes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rappids_scenes ${scenes_sources})
 target_include_directories(rappids_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen
-                      PRIVATE embree PNG::PNG ZLIB::ZLIB OpenMP::OpenMP_CXX)
+target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen OpenMP::OpenMP_CXX
+                      PRIVATE embree PNG::PNG ZLIB::ZLIB)
+
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_scenes)

@@ -7,7 +7,8 @@
 
 namespace rappids::cli {
 
-void add_scene_command(CLI::App& app);
-void add_render_command(CLI::App& app);
+void add_scene_command(CLI::App& app);   // cmd_scene.cpp: export a scene and its map
+void add_render_command(CLI::App& app);  // cmd_render.cpp: depth images of a scene
+void add_check_command(CLI::App& app);   // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
 
 }  // namespace rappids::cli

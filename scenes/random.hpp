@@ -51,9 +51,10 @@ class Rng {
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   /// Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  /// Uniform integer in [0, n) (n > 0), without modulo bias worth noting for n << 2^64.
+  /// Uniform integer in [0, n) for 0 < n <= 2^53.
   std::uint64_t below(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(next_u64()) * n) >> 64);
+    const auto k = static_cast<std::uint64_t>(uniform() * static_cast<double>(n));
+    return k < n ? k : n - 1;
   }
   /// Standard normal (Box-Muller; one value per call, no cached state).
   double normal() {

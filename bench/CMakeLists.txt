@@ -2,11 +2,18 @@
 # rappids-bench executable, bench/micro the Google Benchmark kernels.
 add_subdirectory(sim)
 
+# The harness: episodes, suites, batch running (everything the CLI drives).
+file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
+add_library(rappids_harness ${harness_sources})
+target_include_directories(rappids_harness PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(rappids_harness PUBLIC rappids_scenes rappids_planners rappids_metrics rappids_sim
+                      nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX rappids_build_info)
+
 # The rappids-bench executable: one cmd_<name>.cpp per subcommand.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(rappids-bench ${cli_sources})
 target_include_directories(rappids-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids-bench PRIVATE rappids_scenes rappids_planners rappids_metrics rappids_sim
+target_link_libraries(rappids-bench PRIVATE rappids_harness
                       rappids_build_info CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
 # Google Benchmark kernels: every micro/bm_*.cpp linked into one executable.
@@ -21,4 +28,4 @@ endif()
 # Tests of the CLI and the harness (they may run the rappids-bench binary,
 # whose path they get from RAPPIDS_BINARY_DIR).
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
-                     LIBS rappids_scenes rappids_planners rappids_metrics rappids_sim nlohmann_json::nlohmann_json)
+                     LIBS rappids_harness)

@@ -1,0 +1,42 @@
+#pragma once
+// The JSON-lines file a run appends its episode records to. Each record is
+// written whole with one write(2) on an O_APPEND descriptor and synced, so a
+// crash or kill loses at most the records not yet written; a torn last line
+// (the process died inside write) is detected and cut off on resume.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rappids {
+
+/// Append-only writer (move-only; closes on destruction).
+class JsonlAppender {
+ public:
+  explicit JsonlAppender(const std::filesystem::path& path);
+  ~JsonlAppender();
+  JsonlAppender(JsonlAppender&& other) noexcept;
+  JsonlAppender& operator=(JsonlAppender&& other) noexcept;
+  JsonlAppender(const JsonlAppender&) = delete;
+  JsonlAppender& operator=(const JsonlAppender&) = delete;
+
+  /// Appends one record as one line and syncs it to disk. Not thread-safe:
+  /// callers serialise.
+  void append(const nlohmann::json& record);
+
+ private:
+  int fd_ = -1;
+  std::filesystem::path path_;
+};
+
+/// Reads every complete record of a JSON-lines file. A last line without
+/// its newline is a torn write: it is dropped, and if `repair` is set the
+/// file is truncated to the last complete line. A malformed complete line is
+/// an error naming the file and line number. A missing file reads as empty.
+std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool repair = false);
+
+/// Writes records to `path` atomically (a temporary file, then rename).
+void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records);
+
+}  // namespace rappids

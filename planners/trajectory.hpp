@@ -17,6 +17,9 @@ class Trajectory {
              const Eigen::Vector3d& pT, double T);
 
   double duration() const { return T_; }
+  // Evaluation clamps t to [0, T] (so after T: position s(T), velocity and
+  // acceleration ~0 by construction, jerk s'''(T) -- callers tracking past T
+  // should drop the feed-forward themselves).
   Eigen::Vector3d position(double t) const;
   Eigen::Vector3d velocity(double t) const;
   Eigen::Vector3d acceleration(double t) const;

@@ -1,0 +1,167 @@
+#include "planners/input_feasibility.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rappids {
+
+void InputLimits::validate() const {
+  auto bad = [](const char* field, double v) {
+    throw std::invalid_argument(std::string("InputLimits.") + field + " is invalid: " +
+                                std::to_string(v));
+  };
+  if (!(std::isfinite(f_min) && f_min >= 0.0)) bad("f_min", f_min);
+  if (!(std::isfinite(f_max) && f_max > f_min)) bad("f_max", f_max);
+  if (!(std::isfinite(w_max) && w_max > 0.0)) bad("w_max", w_max);
+  if (!(std::isfinite(min_section_time) && min_section_time > 0.0))
+    bad("min_section_time", min_section_time);
+}
+
+const char* to_string(InputFeasibility r) {
+  switch (r) {
+    case InputFeasibility::kFeasible: return "feasible";
+    case InputFeasibility::kThrustTooLow: return "thrust_too_low";
+    case InputFeasibility::kThrustTooHigh: return "thrust_too_high";
+    case InputFeasibility::kBodyRateTooHigh: return "body_rate_too_high";
+    case InputFeasibility::kIndeterminable: return "indeterminable";
+  }
+  return "unknown";
+}
+
+namespace {
+
+/// The thrust vector s'' - g and the jerk per axis as power-basis
+/// polynomials, plus the times where each axis' thrust component has an
+/// interior extremum (roots of its jerk) and where its jerk has one.
+class InputChecker {
+ public:
+  InputChecker(const Trajectory& traj, const Eigen::Vector3d& g, const InputLimits& lim)
+      : T_(traj.duration()),
+        fmin2_(lim.f_min * lim.f_min),
+        fmax2_(lim.f_max * lim.f_max),
+        wmax2_(lim.w_max * lim.w_max),
+        min_section_(lim.min_section_time) {
+    for (int i = 0; i < 3; ++i) {
+      const auto& c = traj.coeffs(i);
+      f_[i] = {2.0 * c[2] - g[i], 6.0 * c[3], 12.0 * c[4], 20.0 * c[5]};
+      j_[i] = {6.0 * c[3], 24.0 * c[4], 60.0 * c[5]};
+      // Roots of j(t) = j0 + j1 t + j2 t^2 (stable formula; accuracy only
+      // affects the bound to second order, and bounds are re-evaluated).
+      const double j0 = j_[i][0], j1 = j_[i][1], j2 = j_[i][2];
+      n_crit_[i] = 0;
+      const double scale = std::fabs(j0) + std::fabs(j1) * T_ + std::fabs(j2) * T_ * T_;
+      if (std::fabs(j2) * T_ * T_ > 1e-12 * scale) {
+        const double disc = j1 * j1 - 4.0 * j2 * j0;
+        if (disc >= 0.0) {
+          const double q = -0.5 * (j1 + std::copysign(std::sqrt(disc), j1));
+          if (q != 0.0) {
+            add_crit(i, q / j2);
+            add_crit(i, j0 / q);
+          } else {
+            add_crit(i, 0.0);
+          }
+        }
+        j_vertex_[i] = -j1 / (2.0 * j2);
+      } else {
+        if (std::fabs(j1) * T_ > 1e-12 * scale) add_crit(i, -j0 / j1);
+        j_vertex_[i] = -1.0;  // none
+      }
+    }
+  }
+
+  InputFeasibility run() const {
+    InputFeasibility r = check_point(0.0);
+    if (r != InputFeasibility::kFeasible) return r;
+    r = check_point(T_);
+    if (r != InputFeasibility::kFeasible) return r;
+    return check_section(0.0, T_);
+  }
+
+ private:
+  void add_crit(int i, double t) {
+    if (t > 0.0 && t < T_ && std::isfinite(t)) crit_[i][n_crit_[i]++] = t;
+  }
+  static double f_at(const std::array<double, 4>& f, double t) {
+    return ((f[3] * t + f[2]) * t + f[1]) * t + f[0];
+  }
+  static double j_at(const std::array<double, 3>& j, double t) {
+    return (j[2] * t + j[1]) * t + j[0];
+  }
+
+  /// Exact thrust and body rate |f x j| / |f|^2 at one time.
+  InputFeasibility check_point(double t) const {
+    double f[3], j[3];
+    for (int i = 0; i < 3; ++i) {
+      f[i] = f_at(f_[i], t);
+      j[i] = j_at(j_[i], t);
+    }
+    const double f2 = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+    if (f2 > fmax2_) return InputFeasibility::kThrustTooHigh;
+    if (f2 < fmin2_) return InputFeasibility::kThrustTooLow;
+    const double cx = f[1] * j[2] - f[2] * j[1];
+    const double cy = f[2] * j[0] - f[0] * j[2];
+    const double cz = f[0] * j[1] - f[1] * j[0];
+    if (f2 > 0.0 && cx * cx + cy * cy + cz * cz > wmax2_ * f2 * f2)
+      return InputFeasibility::kBodyRateTooHigh;
+    return InputFeasibility::kFeasible;
+  }
+
+  InputFeasibility check_section(double t1, double t2) const {
+    double fmin_sq = 0.0, fmax_sq = 0.0, jmax_sq = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      double lo = f_at(f_[i], t1), hi = lo;
+      const double v2 = f_at(f_[i], t2);
+      lo = std::fmin(lo, v2);
+      hi = std::fmax(hi, v2);
+      for (int k = 0; k < n_crit_[i]; ++k) {
+        const double tc = crit_[i][k];
+        if (tc > t1 && tc < t2) {
+          const double v = f_at(f_[i], tc);
+          lo = std::fmin(lo, v);
+          hi = std::fmax(hi, v);
+        }
+      }
+      const double lo2 = lo * lo, hi2 = hi * hi;
+      const double big = std::fmax(lo2, hi2);
+      // This component alone reaches beyond f_max (extrema are attained).
+      if (big > fmax2_) return InputFeasibility::kThrustTooHigh;
+      fmax_sq += big;
+      if (lo > 0.0 || hi < 0.0) fmin_sq += std::fmin(lo2, hi2);
+      double jm = std::fmax(std::fabs(j_at(j_[i], t1)), std::fabs(j_at(j_[i], t2)));
+      const double tv = j_vertex_[i];
+      if (tv > t1 && tv < t2) jm = std::fmax(jm, std::fabs(j_at(j_[i], tv)));
+      jmax_sq += jm * jm;
+    }
+    if (fmax_sq < fmin2_) return InputFeasibility::kThrustTooLow;   // whole section
+    if (fmin_sq > fmax2_) return InputFeasibility::kThrustTooHigh;  // whole section
+    const bool thrust_ok = fmin_sq >= fmin2_ && fmax_sq <= fmax2_;
+    const bool rate_ok = fmin_sq > 0.0 && jmax_sq <= wmax2_ * fmin_sq;
+    if (thrust_ok && rate_ok) return InputFeasibility::kFeasible;
+
+    const double tm = 0.5 * (t1 + t2);
+    if (tm - t1 < min_section_) return InputFeasibility::kIndeterminable;
+    InputFeasibility r = check_point(tm);
+    if (r != InputFeasibility::kFeasible) return r;
+    r = check_section(t1, tm);
+    if (r != InputFeasibility::kFeasible) return r;
+    return check_section(tm, t2);
+  }
+
+  double T_;
+  double fmin2_, fmax2_, wmax2_, min_section_;
+  std::array<std::array<double, 4>, 3> f_;  // s'' - g per axis, ascending powers
+  std::array<std::array<double, 3>, 3> j_;  // s''' per axis, ascending powers
+  double crit_[3][2];
+  int n_crit_[3];
+  double j_vertex_[3];
+};
+
+}  // namespace
+
+InputFeasibility check_input_feasibility(const Trajectory& traj, const Eigen::Vector3d& gravity,
+                                         const InputLimits& limits) {
+  return InputChecker(traj, gravity, limits).run();
+}
+
+}  // namespace rappids

@@ -1,0 +1,46 @@
+#pragma once
+// Input feasibility of a motion primitive (Mueller, Hehn, D'Andrea, T-RO 2015,
+// Sec. V): the mass-normalised collective thrust |s''(t) - g| must stay in
+// [f_min, f_max] and the roll/pitch body rate below w_max on [0, T].
+#include <Eigen/Core>
+
+#include "planners/trajectory.hpp"
+
+namespace rappids {
+
+struct InputLimits {
+  double f_min = 5.0;               ///< minimum mass-normalised collective thrust [m/s^2]
+  double f_max = 30.0;              ///< maximum mass-normalised collective thrust [m/s^2]
+  double w_max = 20.0;              ///< maximum roll/pitch body rate [rad/s]
+  double min_section_time = 0.02;   ///< shortest section the recursion examines [s]
+  /// Throws std::invalid_argument naming the field: needs 0 <= f_min < f_max,
+  /// w_max > 0, min_section_time > 0, all finite.
+  void validate() const;
+};
+
+enum class InputFeasibility {
+  kFeasible,         ///< proven within all limits on [0, T]
+  kThrustTooLow,     ///< proven: thrust < f_min somewhere
+  kThrustTooHigh,    ///< proven: thrust > f_max somewhere
+  kBodyRateTooHigh,  ///< proven: body rate > w_max somewhere (exact at a checked time)
+  kIndeterminable,   ///< not decided down to min_section_time (treat as infeasible)
+};
+
+/// "feasible", "thrust_too_low", ... (for logs and records).
+const char* to_string(InputFeasibility r);
+
+/// Recursive interval bounding. `gravity` is the gravity vector in the
+/// trajectory's frame ((0, 0, -9.81) in W; R_CW times that in the camera
+/// frame C). On a section the per-axis range of s'' (exact: extrema at the
+/// roots of the jerk quadratic) bounds the thrust from below and above; the
+/// body rate is bounded by max|s'''| / min thrust. Sections that are neither
+/// proven feasible nor infeasible are halved down to min_section_time.
+/// Infeasibility proofs: a per-axis extreme (or the thrust at a checked time)
+/// beyond a thrust limit, the whole section's thrust below f_min, or the
+/// exact body rate |n x s'''| / |s'' - g| above w_max at a checked time
+/// (0, T and every split point). Reports the first failure found (checked
+/// times before sections, earlier sections first). Does not allocate.
+InputFeasibility check_input_feasibility(const Trajectory& traj, const Eigen::Vector3d& gravity,
+                                         const InputLimits& limits);
+
+}  // namespace rappids

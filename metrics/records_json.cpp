@@ -1,0 +1,274 @@
+// JSON (de)serialisation of FrameRecord / EpisodeRecord and JSON lines.
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "metrics/format_detail.hpp"
+#include "metrics/records.hpp"
+
+namespace rappids {
+namespace {
+
+using nlohmann::json;
+
+json number(double x) { return format_detail::json_number(x); }
+
+json vec3(const Eigen::Vector3d& v) { return json::array({number(v.x()), number(v.y()), number(v.z())}); }
+
+[[noreturn]] void bad_field(const std::string& where, const std::string& key, const std::string& why) {
+  throw std::invalid_argument(where + ": field '" + key + "' " + why);
+}
+
+const json& field(const json& j, const std::string& where, const char* key) {
+  if (!j.is_object()) throw std::invalid_argument(where + ": expected a JSON object, got " + j.type_name());
+  const auto it = j.find(key);
+  if (it == j.end()) bad_field(where, key, "is missing");
+  return *it;
+}
+
+double read_double(const json& v, const std::string& where, const std::string& key) {
+  if (v.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (v.is_number()) return v.get<double>();
+  if (v.is_string()) {
+    const auto& s = v.get_ref<const std::string&>();
+    if (s == "inf") return std::numeric_limits<double>::infinity();
+    if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  }
+  bad_field(where, key, "must be a number, null, \"inf\" or \"-inf\", got " + v.dump());
+}
+
+double get_double(const json& j, const std::string& where, const char* key) {
+  return read_double(field(j, where, key), where, key);
+}
+
+std::uint64_t get_u64(const json& j, const std::string& where, const char* key) {
+  const json& v = field(j, where, key);
+  if (!v.is_number_unsigned()) {
+    bad_field(where, key, "must be a non-negative integer, got " + v.dump());
+  }
+  return v.get<std::uint64_t>();
+}
+
+bool get_bool(const json& j, const std::string& where, const char* key) {
+  const json& v = field(j, where, key);
+  if (!v.is_boolean()) bad_field(where, key, "must be true or false, got " + v.dump());
+  return v.get<bool>();
+}
+
+std::string get_string(const json& j, const std::string& where, const char* key) {
+  const json& v = field(j, where, key);
+  if (!v.is_string()) bad_field(where, key, "must be a string, got " + v.dump());
+  return v.get<std::string>();
+}
+
+Eigen::Vector3d get_vec3(const json& j, const std::string& where, const char* key) {
+  const json& v = field(j, where, key);
+  if (!v.is_array() || v.size() != 3) bad_field(where, key, "must be an array of 3 numbers, got " + v.dump());
+  Eigen::Vector3d out;
+  for (int i = 0; i < 3; ++i) out[i] = read_double(v[static_cast<std::size_t>(i)], where, key);
+  return out;
+}
+
+json status_json(const StatusCounts& s) {
+  return json{{"higher_cost", s.higher_cost},
+              {"input_infeasible", s.input_infeasible},
+              {"velocity_inadmissible", s.velocity_inadmissible},
+              {"in_collision", s.in_collision},
+              {"collision_free", s.collision_free}};
+}
+
+StatusCounts status_from(const json& j, const std::string& where) {
+  StatusCounts s;
+  s.higher_cost = get_u64(j, where, "higher_cost");
+  s.input_infeasible = get_u64(j, where, "input_infeasible");
+  s.velocity_inadmissible = get_u64(j, where, "velocity_inadmissible");
+  s.in_collision = get_u64(j, where, "in_collision");
+  s.collision_free = get_u64(j, where, "collision_free");
+  return s;
+}
+
+// Parses without validating (the episode validates once, frames included).
+FrameRecord parse_frame(const json& j, const std::string& where) {
+  FrameRecord f;
+  f.t_s = get_double(j, where, "t_s");
+  f.p_WB_true = get_vec3(j, where, "p_WB_true");
+  f.v_WB_true = get_vec3(j, where, "v_WB_true");
+  f.p_WB_est = get_vec3(j, where, "p_WB_est");
+  f.v_WB_est = get_vec3(j, where, "v_WB_est");
+  f.latency_cpu_s = get_double(j, where, "latency_cpu_s");
+  f.latency_wall_s = get_double(j, where, "latency_wall_s");
+  f.candidates_sampled = get_u64(j, where, "candidates_sampled");
+  f.candidates_better = get_u64(j, where, "candidates_better");
+  f.status = status_from(field(j, where, "status"), where + ".status");
+  f.pyramids_built = get_u64(j, where, "pyramids_built");
+  f.switched = get_bool(j, where, "switched");
+  f.clearance_m = get_double(j, where, "clearance_m");
+  f.battery_V = get_double(j, where, "battery_V");
+  f.k_V = get_double(j, where, "k_V");
+  f.k_M = get_double(j, where, "k_M");
+  f.planned = get_bool(j, where, "planned");
+  return f;
+}
+
+}  // namespace
+
+nlohmann::json to_json(const FrameRecord& f) {
+  return json{{"t_s", number(f.t_s)},
+              {"p_WB_true", vec3(f.p_WB_true)},
+              {"v_WB_true", vec3(f.v_WB_true)},
+              {"p_WB_est", vec3(f.p_WB_est)},
+              {"v_WB_est", vec3(f.v_WB_est)},
+              {"latency_cpu_s", number(f.latency_cpu_s)},
+              {"latency_wall_s", number(f.latency_wall_s)},
+              {"candidates_sampled", f.candidates_sampled},
+              {"candidates_better", f.candidates_better},
+              {"status", status_json(f.status)},
+              {"pyramids_built", f.pyramids_built},
+              {"switched", f.switched},
+              {"clearance_m", number(f.clearance_m)},
+              {"battery_V", number(f.battery_V)},
+              {"k_V", number(f.k_V)},
+              {"k_M", number(f.k_M)},
+              {"planned", f.planned}};
+}
+
+FrameRecord frame_from_json(const nlohmann::json& j) {
+  FrameRecord f = parse_frame(j, "FrameRecord");
+  f.validate();
+  return f;
+}
+
+nlohmann::json to_json(const EpisodeRecord& e, FramesInJson frames) {
+  json j{{"schema", std::string(kEpisodeSchema)},
+         {"suite", e.suite},
+         {"variant", e.variant},
+         {"scene_set", e.scene_set},
+         {"scene_seed", e.scene_seed},
+         {"episode", e.episode},
+         {"episode_seed", e.episode_seed},
+         {"end", std::string(to_string(e.end))},
+         {"end_message", e.end_message},
+         {"end_time_s", number(e.end_time_s)},
+         {"time_to_goal_s", number(e.time_to_goal_s)},
+         {"path_length_m", number(e.path_length_m)},
+         {"mean_speed_mps", number(e.mean_speed_mps)},
+         {"max_speed_mps", number(e.max_speed_mps)},
+         {"max_abs_v_W", vec3(e.max_abs_v_W)},
+         {"min_clearance_m", number(e.min_clearance_m)},
+         {"tracking_error_mean_m", number(e.tracking_error_mean_m)},
+         {"tracking_error_max_m", number(e.tracking_error_max_m)},
+         {"latency_cpu_s", json{{"p50", number(e.latency_cpu_s.p50)},
+                                {"p90", number(e.latency_cpu_s.p90)},
+                                {"p99", number(e.latency_cpu_s.p99)},
+                                {"max", number(e.latency_cpu_s.max)},
+                                {"mean", number(e.latency_cpu_s.mean)}}},
+         {"frames_planned", e.frames_planned},
+         {"frames_without_trajectory", e.frames_without_trajectory},
+         {"squared_jerk_integral", number(e.squared_jerk_integral)},
+         {"mean_utility", number(e.mean_utility)},
+         {"status_totals", status_json(e.status_totals)}};
+  if (frames == FramesInJson::kInclude) {
+    json arr = json::array();
+    for (const auto& f : e.frames) arr.push_back(to_json(f));
+    j["frames"] = std::move(arr);
+  }
+  return j;
+}
+
+EpisodeRecord episode_from_json(const nlohmann::json& j) {
+  const std::string where = "EpisodeRecord";
+  const std::string schema = get_string(j, where, "schema");
+  if (schema != kEpisodeSchema) {
+    bad_field(where, "schema", "is '" + schema + "', expected '" + std::string(kEpisodeSchema) + "'");
+  }
+  EpisodeRecord e;
+  e.suite = get_string(j, where, "suite");
+  e.variant = get_string(j, where, "variant");
+  e.scene_set = get_string(j, where, "scene_set");
+  e.scene_seed = get_u64(j, where, "scene_seed");
+  e.episode = get_u64(j, where, "episode");
+  e.episode_seed = get_u64(j, where, "episode_seed");
+  e.end = episode_end_from_string(get_string(j, where, "end"));
+  e.end_message = get_string(j, where, "end_message");
+  e.end_time_s = get_double(j, where, "end_time_s");
+  e.time_to_goal_s = get_double(j, where, "time_to_goal_s");
+  e.path_length_m = get_double(j, where, "path_length_m");
+  e.mean_speed_mps = get_double(j, where, "mean_speed_mps");
+  e.max_speed_mps = get_double(j, where, "max_speed_mps");
+  e.max_abs_v_W = get_vec3(j, where, "max_abs_v_W");
+  e.min_clearance_m = get_double(j, where, "min_clearance_m");
+  e.tracking_error_mean_m = get_double(j, where, "tracking_error_mean_m");
+  e.tracking_error_max_m = get_double(j, where, "tracking_error_max_m");
+  {
+    const json& l = field(j, where, "latency_cpu_s");
+    const std::string lw = where + ".latency_cpu_s";
+    e.latency_cpu_s.p50 = get_double(l, lw, "p50");
+    e.latency_cpu_s.p90 = get_double(l, lw, "p90");
+    e.latency_cpu_s.p99 = get_double(l, lw, "p99");
+    e.latency_cpu_s.max = get_double(l, lw, "max");
+    e.latency_cpu_s.mean = get_double(l, lw, "mean");
+  }
+  e.frames_planned = get_u64(j, where, "frames_planned");
+  e.frames_without_trajectory = get_u64(j, where, "frames_without_trajectory");
+  e.squared_jerk_integral = get_double(j, where, "squared_jerk_integral");
+  e.mean_utility = get_double(j, where, "mean_utility");
+  e.status_totals = status_from(field(j, where, "status_totals"), where + ".status_totals");
+  if (const auto it = j.find("frames"); it != j.end()) {
+    if (!it->is_array()) bad_field(where, "frames", "must be an array, got " + std::string(it->type_name()));
+    e.frames.reserve(it->size());
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      e.frames.push_back(parse_frame((*it)[i], where + ".frames[" + std::to_string(i) + "]"));
+    }
+  }
+  e.validate();
+  return e;
+}
+
+void to_json(nlohmann::json& j, const FrameRecord& frame) { j = to_json(frame); }
+void from_json(const nlohmann::json& j, FrameRecord& frame) { frame = frame_from_json(j); }
+void to_json(nlohmann::json& j, const EpisodeRecord& episode) { j = to_json(episode); }
+void from_json(const nlohmann::json& j, EpisodeRecord& episode) { episode = episode_from_json(j); }
+
+std::string to_json_line(const EpisodeRecord& episode, FramesInJson frames) {
+  // dump(): compact, sorted keys, shortest round-trip doubles; throw on
+  // invalid UTF-8 in names rather than writing an unreadable line.
+  std::string line = to_json(episode, frames).dump();
+  line.push_back('\n');
+  return line;
+}
+
+JsonLinesWriter::JsonLinesWriter(const std::filesystem::path& path, Mode mode, FramesInJson frames)
+    : path_(path), frames_(frames) {
+  out_.open(path, std::ios::binary | (mode == Mode::kAppend ? std::ios::app : std::ios::trunc));
+  if (!out_) throw std::runtime_error("JsonLinesWriter: cannot open '" + path.string() + "' for writing");
+}
+
+void JsonLinesWriter::write(const EpisodeRecord& episode) {
+  const std::string line = to_json_line(episode, frames_);
+  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
+  out_.flush();
+  if (!out_) throw std::runtime_error("JsonLinesWriter: write to '" + path_.string() + "' failed");
+}
+
+std::vector<EpisodeRecord> read_json_lines(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("read_json_lines: cannot open '" + path.string() + "'");
+  std::vector<EpisodeRecord> out;
+  std::string line;
+  std::size_t line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    try {
+      out.push_back(episode_from_json(json::parse(line)));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(path.string() + ":" + std::to_string(line_no) + ": " + e.what());
+    }
+  }
+  if (in.bad()) throw std::runtime_error("read_json_lines: read error in '" + path.string() + "'");
+  return out;
+}
+
+}  // namespace rappids

@@ -1,0 +1,204 @@
+// tables.md and tables.tex: one table model per scene set, two renderers.
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "metrics/format_detail.hpp"
+#include "metrics/report.hpp"
+
+namespace rappids {
+namespace {
+
+using format_detail::fixed;
+using format_detail::general;
+
+// Cells are plain UTF-8 text; the only non-ASCII symbols used are "±" and "Δ",
+// which the LaTeX renderer maps to math.
+struct Table {
+  std::string title;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+struct Section {
+  std::string scene_set;
+  Table groups;
+  Table comparisons;
+};
+
+std::string percent_ci(const RateEstimate& r) {
+  if (r.n == 0) return "n/a";
+  return fixed(100.0 * r.rate, 1) + " [" + fixed(100.0 * r.ci.lo, 1) + ", " + fixed(100.0 * r.ci.hi, 1) + "]";
+}
+
+std::string mean_sd(const SampleStats& s, int digits) {
+  if (s.n == 0) return "n/a";
+  if (s.n == 1) return fixed(s.mean, digits);
+  return fixed(s.mean, digits) + " ± " + fixed(s.stddev, digits);
+}
+
+std::string latency_ms(const QuantileStats& q) {
+  if (q.n == 0) return "n/a";
+  return fixed(1e3 * q.p50, 3) + " / " + fixed(1e3 * q.p90, 3) + " / " + fixed(1e3 * q.p99, 3) + " / " +
+         fixed(1e3 * q.max, 3);
+}
+
+std::string mcnemar_cell(const McNemarResult& m) {
+  return std::to_string(m.b) + "/" + std::to_string(m.c) + " (p = " + general(m.p_value, 3) + ")";
+}
+
+std::string bootstrap_cell(const BootstrapResult& b, double scale, int digits) {
+  if (b.n == 0) return "n/a";
+  return fixed(scale * b.estimate, digits) + " [" + fixed(scale * b.ci.lo, digits) + ", " +
+         fixed(scale * b.ci.hi, digits) + "] (n = " + std::to_string(b.n) + ")";
+}
+
+std::vector<Section> build_sections(const Summary& s) {
+  std::vector<Section> out;
+  auto section_for = [&](const std::string& set) -> Section& {
+    for (auto& sec : out) {
+      if (sec.scene_set == set) return sec;
+    }
+    Section sec;
+    sec.scene_set = set;
+    sec.groups.title = "Scene set " + set;
+    sec.groups.header = {"variant", "n", "success % [95 % CI]", "collision-free % [95 % CI]",
+                         "time to goal s", "path length m", "mean speed m/s", "min clearance m (worst)",
+                         "max axis speed m/s (worst)", "mean utility", "squared jerk m²/s⁵",
+                         "CPU latency ms p50 / p90 / p99 / max", "candidates / frame", "fallback frames"};
+    sec.comparisons.title = "Paired comparisons on " + set + " (A - B)";
+    sec.comparisons.header = {"A", "B", "pairs", "success b/c (McNemar p)", "collision-free b/c (McNemar p)",
+                              "Δ time to goal s [95 % CI]", "Δ CPU latency p50 ms [95 % CI]"};
+    out.push_back(std::move(sec));
+    return out.back();
+  };
+  for (const auto& g : s.groups) {
+    section_for(g.scene_set).groups.rows.push_back(
+        {g.variant, std::to_string(g.n), percent_ci(g.success), percent_ci(g.collision_free),
+         mean_sd(g.time_to_goal_s, 2), mean_sd(g.path_length_m, 2), mean_sd(g.mean_speed_mps, 2),
+         mean_sd(g.min_clearance_m, 2) + (g.min_clearance_m.n ? " (" + fixed(g.min_clearance_m.min, 2) + ")" : ""),
+         mean_sd(g.max_axis_speed_mps, 2) +
+             (g.max_axis_speed_mps.n ? " (" + fixed(g.max_axis_speed_mps.max, 2) + ")" : ""),
+         g.mean_utility.n ? general(g.mean_utility.mean, 4) : "n/a",
+         g.squared_jerk_integral.n ? general(g.squared_jerk_integral.mean, 4) : "n/a", latency_ms(g.latency_cpu_s),
+         g.candidates_per_frame.n ? fixed(g.candidates_per_frame.mean, 1) : "n/a",
+         std::to_string(g.frames_without_trajectory) + " / " + std::to_string(g.frames_planned)});
+  }
+  for (const auto& c : s.comparisons) {
+    section_for(c.scene_set).comparisons.rows.push_back(
+        {c.variant_a, c.variant_b, std::to_string(c.n_pairs), mcnemar_cell(c.success),
+         mcnemar_cell(c.collision_free), bootstrap_cell(c.time_to_goal_diff_s, 1.0, 2),
+         bootstrap_cell(c.latency_p50_diff_s, 1e3, 3)});
+  }
+  return out;
+}
+
+// ---- Markdown --------------------------------------------------------------
+
+std::string md_cell(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    if (ch == '|') out += "\\|";
+    else if (ch == '\n' || ch == '\r') out.push_back(' ');
+    else out.push_back(ch);
+  }
+  return out;
+}
+
+void md_table(std::string& out, const Table& t) {
+  out += "### ";
+  out += md_cell(t.title);
+  out += "\n\n|";
+  for (const auto& h : t.header) {
+    out += ' ';
+    out += md_cell(h);
+    out += " |";
+  }
+  out += "\n|";
+  for (std::size_t i = 0; i < t.header.size(); ++i) out += i == 0 ? " :--- |" : " ---: |";
+  out += "\n";
+  for (const auto& row : t.rows) {
+    out += "|";
+    for (const auto& c : row) {
+      out += ' ';
+      out += md_cell(c);
+      out += " |";
+    }
+    out += "\n";
+  }
+  out += "\n";
+}
+
+// ---- LaTeX -----------------------------------------------------------------
+
+std::string tex_escape(const std::string& s) {
+  static constexpr std::pair<std::string_view, std::string_view> kSymbols[] = {
+      {"±", "$\\pm$"}, {"Δ", "$\\Delta$"}, {"²", "$^2$"}, {"⁵", "$^5$"}};
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    bool replaced = false;
+    for (const auto& [utf8, tex] : kSymbols) {
+      if (s.compare(i, utf8.size(), utf8) == 0) {
+        out += tex;
+        i += utf8.size();
+        replaced = true;
+        break;
+      }
+    }
+    if (replaced) continue;
+    const char ch = s[i++];
+    switch (ch) {
+      case '\\': out += "\\textbackslash{}"; break;
+      case '&': case '%': case '$': case '#': case '_': case '{': case '}':
+        out.push_back('\\');
+        out.push_back(ch);
+        break;
+      case '~': out += "\\textasciitilde{}"; break;
+      case '^': out += "\\textasciicircum{}"; break;
+      case '\n': case '\r': out.push_back(' '); break;
+      default: out.push_back(ch);
+    }
+  }
+  return out;
+}
+
+void tex_table(std::string& out, const Table& t) {
+  out += "% " + tex_escape(t.title) + "\n\\begin{tabular}{l";
+  for (std::size_t i = 1; i < t.header.size(); ++i) out += "r";
+  out += "}\n\\hline\n";
+  auto line = [&](const std::vector<std::string>& cells) {
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i) out += " & ";
+      out += tex_escape(cells[i]);
+    }
+    out += " \\\\\n";
+  };
+  line(t.header);
+  out += "\\hline\n";
+  for (const auto& row : t.rows) line(row);
+  out += "\\hline\n\\end{tabular}\n\n";
+}
+
+}  // namespace
+
+std::string tables_markdown(const Summary& summary, const nlohmann::json& provenance) {
+  std::string out = "<!--\nprovenance:\n" + format_detail::provenance_text(provenance) + "\n-->\n\n";
+  for (const auto& sec : build_sections(summary)) {
+    md_table(out, sec.groups);
+    if (!sec.comparisons.rows.empty()) md_table(out, sec.comparisons);
+  }
+  return out;
+}
+
+std::string tables_latex(const Summary& summary, const nlohmann::json& provenance) {
+  std::string out = format_detail::prefix_lines("provenance: " + format_detail::provenance_text(provenance), "% ");
+  out += "\n";
+  for (const auto& sec : build_sections(summary)) {
+    tex_table(out, sec.groups);
+    if (!sec.comparisons.rows.empty()) tex_table(out, sec.comparisons);
+  }
+  return out;
+}
+
+}  // namespace rappids

@@ -44,8 +44,12 @@ function(rappids_add_test name)
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  # Tests find the sources (suites, fixtures) and the built rappids-bench
+  # through these compile-time paths (and RAPPIDS_BINARY_DIR in the environment).
+  target_compile_definitions(${name} PRIVATE RAPPIDS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             RAPPIDS_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES ENVIRONMENT "RAPPIDS_SOURCE_DIR=${PROJECT_SOURCE_DIR};RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+                       PROPERTIES ENVIRONMENT "RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
 
 # rappids_add_tests_in(<dir> LIBS ...): every <dir>/test_*.cpp becomes its

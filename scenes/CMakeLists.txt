@@ -8,7 +8,7 @@ target_link_libraries(rappids_camera_model INTERFACE Eigen3::Eigen)
 file(GLOB scenes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rappids_scenes ${scenes_sources})
 target_include_directories(rappids_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen OpenMP::OpenMP_CXX
+target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
                       PRIVATE embree PNG::PNG ZLIB::ZLIB)
 
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_scenes)

@@ -1,12 +1,228 @@
-#include "bench/cli/commands.hpp"
+// `rappids-bench check`: the RAPPIDS paper's three Monte-Carlo tests
+// (collision-checking time, trajectories per time budget, conservativeness)
+// on synthetic and forest-rendered depth images; one JSON file per test
+// (check_timing.json, check_budget.json, check_conservativeness.json) with
+// provenance and the original code's reference figures; plots:
+// scripts/plot_check.py.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
 
-#include <stdexcept>
+#include "bench/cli/commands.hpp"
+#include "bench/cli/scene_options.hpp"
+#include "bench/harness/monte_carlo_check.hpp"
+#include "bench/harness/provenance.hpp"
 
 namespace rappids::cli {
+namespace {
 
-void add_check_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("check", "(not yet implemented)");
-  sub->callback([] { throw std::runtime_error("check: not yet implemented"); });
+struct CheckOptions {
+  std::vector<std::string> sources{"synthetic", "forest"};
+  std::vector<std::string> tests{"timing", "budget", "conservativeness"};
+  int scenes_count = -1;         // -1: 200 synthetic, 40 forest
+  int forest_scenes_count = -1;  // overrides scenes_count for forests
+  std::uint64_t seed = 1;
+  int trajectories = 1000;       // conservativeness, per scene
+  int timing_trajectories = 10000;
+  std::string no_return = "free";
+  double fov_clearance = 0.0;
+  bool vertical = false;
+  std::string out = "out/check";
+  std::string command_line;
+};
+
+constexpr int kDefaultSyntheticScenes = 200;
+constexpr int kDefaultForestScenes = 40;
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+// Our mean candidates at budget b, interpolated log-log between our budgets.
+double interpolate_loglog(const std::vector<double>& xs, const std::vector<double>& ys, double x) {
+  if (xs.size() == 1 || x <= xs.front()) return ys.front();
+  for (std::size_t i = 1; i < xs.size(); ++i) {
+    if (x <= xs[i]) {
+      if (ys[i - 1] <= 0 || ys[i] <= 0) return ys[i - 1] + (ys[i] - ys[i - 1]) * (x - xs[i - 1]) / (xs[i] - xs[i - 1]);
+      const double s = std::log(x / xs[i - 1]) / std::log(xs[i] / xs[i - 1]);
+      return ys[i - 1] * std::pow(ys[i] / ys[i - 1], s);
+    }
+  }
+  return ys.back();
+}
+
+void run_check(const CheckOptions& o) {
+  MonteCarloCheckConfig base;
+  base.seed = o.seed;
+  base.conservativeness_trajectories = o.trajectories;
+  base.timing_trajectories = o.timing_trajectories;
+  base.synthetic.vertical = o.vertical;
+  base.collision.fov_clearance = o.fov_clearance;
+  if (o.no_return == "occupied") base.collision.no_return = NoReturnPolicy::kOccupiedAtMinRange;
+  else if (o.no_return != "free") throw std::invalid_argument("--no-return must be free or occupied, got '" + o.no_return + "'");
+  std::vector<CheckSceneSource> sources;
+  for (const std::string& s : o.sources) sources.push_back(check_scene_source_from_string(s));
+  for (const std::string& t : o.tests)
+    if (t != "timing" && t != "budget" && t != "conservativeness")
+      throw std::invalid_argument("--tests takes timing, budget, conservativeness; got '" + t + "'");
+  auto config_for = [&](CheckSceneSource s) {
+    MonteCarloCheckConfig c = base;
+    if (s == CheckSceneSource::kSynthetic) c.scenes = o.scenes_count > 0 ? o.scenes_count : kDefaultSyntheticScenes;
+    else c.scenes = o.forest_scenes_count > 0 ? o.forest_scenes_count
+                    : o.scenes_count > 0     ? o.scenes_count
+                                             : kDefaultForestScenes;
+    c.validate();
+    return c;
+  };
+  for (CheckSceneSource s : sources) config_for(s);  // validate everything first
+
+  const std::filesystem::path dir(o.out);
+  std::filesystem::create_directories(dir);
+  auto has = [&o](const char* t) { return std::find(o.tests.begin(), o.tests.end(), t) != o.tests.end(); };
+  std::ostringstream summary;
+
+  auto write = [&](const std::string& test, const nlohmann::json& results, const nlohmann::json& configs,
+                   const std::vector<std::string>& timing_fields) {
+    nlohmann::json j;
+    j["provenance"] = provenance(o.command_line);
+    j["test"] = test;
+    j["config"] = configs;
+    j["reference"] = check_reference(test);
+    j["results"] = results;
+    j["timing_dependent_fields"] = timing_fields;
+    const std::string path = (dir / ("check_" + test + ".json")).string();
+    write_text_file_atomic(path, j.dump(1) + "\n");
+    std::cout << "check: wrote " << path << "\n";
+  };
+
+  if (has("timing")) {
+    nlohmann::json results, configs;
+    const nlohmann::json ref = check_reference("timing");
+    summary << "\ntiming (collision check per trajectory, inflation excluded; 1.81 ms pyramid budget)\n"
+            << "  source      scenes  ns/check(mean)  ns/check(median)  pyramids(mean)  called free\n";
+    for (CheckSceneSource s : sources) {
+      const MonteCarloCheckConfig c = config_for(s);
+      const TimingCheckResult r = run_timing_check(s, c);
+      results[to_string(s)] = to_json(r);
+      configs[to_string(s)] = to_json(c);
+      const SampleStats ns = sample_stats(r.ns_per_check), py = sample_stats(r.pyramids),
+                        ff = sample_stats(r.free_fraction);
+      summary << "  " << to_string(s) << std::string(12 - std::string(to_string(s)).size(), ' ')
+              << fmt("%6.0f", c.scenes) << fmt("%16.0f", ns.mean) << fmt("%18.0f", ns.median) << fmt("%16.1f", py.mean)
+              << fmt("%12.3f", ff.mean) << "\n";
+    }
+    summary << "  reference   (original, synthetic)" << fmt("%8.0f", ref["ns_per_check"].get<double>())
+            << " ns, " << fmt("%.0f", ref["pyramids_per_scene"].get<double>()) << " pyramids\n";
+    write("timing", results, configs, {"ns_per_check", "pyramids_per_scene", "free_fraction", "per_scene"});
+  }
+
+  if (has("budget")) {
+    nlohmann::json results, configs;
+    const nlohmann::json ref = check_reference("budget");
+    const auto ref_b = ref["budgets_s"].get<std::vector<double>>();
+    const auto ref_n = ref["candidates_mean"].get<std::vector<double>>();
+    summary << "\nbudget (candidates evaluated per planner call; mean / median over scenes)\n  budget[ms]";
+    for (CheckSceneSource s : sources) summary << "  " << to_string(s) << " mean/median";
+    summary << "\n";
+    std::vector<BudgetCheckResult> rs;
+    for (CheckSceneSource s : sources) {
+      const MonteCarloCheckConfig c = config_for(s);
+      rs.push_back(run_budget_check(s, c));
+      results[to_string(s)] = to_json(rs.back());
+      configs[to_string(s)] = to_json(c);
+    }
+    for (std::size_t k = 0; k < base.budgets_s.size(); ++k) {
+      summary << fmt("  %9.2f", 1e3 * base.budgets_s[k]);
+      for (const BudgetCheckResult& r : rs) {
+        const SampleStats st = sample_stats(r.candidates[k]);
+        summary << fmt("  %10.0f", st.mean) << " /" << fmt("%9.0f", st.median);
+      }
+      summary << "\n";
+    }
+    summary << "  reference (original, synthetic, mean) vs ours interpolated:\n";
+    for (std::size_t k = 0; k < ref_b.size(); ++k) {
+      summary << fmt("  %9.2f", 1e3 * ref_b[k]) << fmt("  ref %8.0f", ref_n[k]);
+      for (const BudgetCheckResult& r : rs)
+        summary << "  " << to_string(r.source) << " "
+                << fmt("%8.0f", interpolate_loglog(r.budgets_s, results[to_string(r.source)]["candidates_mean"]
+                                                                     .get<std::vector<double>>(),
+                                                   ref_b[k]));
+      summary << "\n";
+    }
+    write("budget", results, configs, {"per_budget", "candidates_mean", "candidates_median"});
+  }
+
+  if (has("conservativeness")) {
+    nlohmann::json results, configs;
+    summary << "\nconservativeness (truly free = in FOV and >= r from every observed point; [occlusion-aware])\n"
+            << "  source      max_pyr  pyramids  truly free  free->collision  share    [occl. share]  false free\n";
+    for (CheckSceneSource s : sources) {
+      const MonteCarloCheckConfig c = config_for(s);
+      const ConservativenessCheckResult r = run_conservativeness_check(s, c);
+      results[to_string(s)] = to_json(r);
+      configs[to_string(s)] = to_json(c);
+      for (const ConservativenessCapResult& cap : r.caps) {
+        summary << "  " << to_string(s) << std::string(12 - std::string(to_string(s)).size(), ' ')
+                << (cap.max_pyramids < 0 ? std::string("    inf") : fmt("%7.0f", cap.max_pyramids))
+                << fmt("%10.1f", sample_stats(cap.pyramids).mean) << fmt("%12.0f", cap.points.truly_free)
+                << fmt("%17.0f", cap.points.free_called_collision)
+                << fmt("%7.2f %%", 100.0 * cap.points.share_of_free_called_collision())
+                << fmt("   [%6.2f %%]", 100.0 * cap.occlusion.share_of_free_called_collision())
+                << fmt("%12.0f", cap.points.false_free + cap.occlusion.false_free) << "\n";
+      }
+    }
+    summary << "  reference (original, synthetic): 7.3 % (1 pyramid), 5.3 % (5), 4.3 % (15)\n";
+    write("conservativeness", results, configs, {});
+  }
+  std::cout << summary.str();
+}
+
+}  // namespace
+
+void add_check_command(CLI::App& app, const std::string& command_line) {
+  auto o = std::make_shared<CheckOptions>();
+  auto* sub = app.add_subcommand(
+      "check", "the RAPPIDS paper's Monte-Carlo tests: collision-check timing, trajectories per budget, "
+               "conservativeness (plot: scripts/plot_check.py)");
+  sub->add_option("--scenes", o->sources, "scene sources: synthetic, forest (default both)")->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--tests", o->tests, "tests to run: timing, budget, conservativeness (default all)")
+      ->delimiter(',')
+      ->capture_default_str();
+  sub->add_option("--scenes-count", o->scenes_count,
+                  "scenes per source (default: 200 synthetic, 40 forest)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--forest-scenes-count", o->forest_scenes_count, "forest scenes (overrides --scenes-count)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seed", o->seed, "seed of scenes, states and trajectories")
+      ->check(seed_validator())
+      ->capture_default_str();
+  sub->add_option("--trajectories", o->trajectories, "conservativeness: trajectories per scene")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--timing-trajectories", o->timing_trajectories, "timing: trajectories per scene")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--no-return", o->no_return, "pixels without return: free (sky) | occupied (dropout)")
+      ->capture_default_str();
+  sub->add_option("--fov-clearance", o->fov_clearance,
+                  "checker's lateral clearance from the FOV border at min_check_distance [m] (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_flag("--vertical-strips", o->vertical, "synthetic strips vertical instead of at random angles");
+  sub->add_option("--out", o->out, "output directory")->capture_default_str();
+  sub->callback([o, &command_line] {
+    o->command_line = command_line;
+    run_check(*o);
+  });
 }
 
 }  // namespace rappids::cli

@@ -1,12 +1,321 @@
-#include "bench/cli/commands.hpp"
+// `rappids-bench render`: depth images of one forest scene along the straight
+// flight line (or along poses from a CSV file), as 16-bit PNGs in mm with
+// false-colour previews and a render.json record (poses, camera, timing,
+// provenance).
+#include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numeric>
+#include <sstream>
 #include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <nlohmann/json.hpp>
+
+#include "bench/cli/commands.hpp"
+#include "bench/cli/scene_options.hpp"
+#include "rappids_build_info.hpp"
+#include "scenes/depth_camera.hpp"
+#include "scenes/embree_scene.hpp"
+#include "scenes/forest_generator.hpp"
+#include "scenes/forest_spec_json.hpp"
+#include "scenes/png_io.hpp"
+#include "scenes/random.hpp"
 
 namespace rappids::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderOptions {
+  SceneSelection scene;
+  int line = 5;                  ///< frames along the start -> goal line
+  std::string poses_file;        ///< CSV x,y,z,yaw_rad per line (instead of --line)
+  std::string noise = "off";     ///< off | stereo
+  int threads = 1;
+  std::uint64_t noise_seed = 1;  ///< frame i's noise seed = derive_seed({noise_seed, i})
+  std::string out = "out/render";
+  bool no_preview = false;
+};
+
+/// A body pose: position [m] and yaw [rad] (level flight: no pitch, no roll).
+struct Pose {
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+  Eigen::Isometry3d X_WB() const {
+    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+    X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    X.translation() = p;
+    return X;
+  }
+};
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
+}
+
+/// Reads "x,y,z,yaw_rad" lines; blank lines and lines starting with '#' are
+/// skipped, as is a first line that is a header (not numeric).
+std::vector<Pose> read_poses_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read poses file '" + path + "'");
+  std::vector<Pose> poses;
+  std::string line;
+  int line_no = 0;
+  bool first_content = true;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::string t = trim(line);
+    if (t.empty() || t[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream ss(t);
+    for (std::string f; std::getline(ss, f, ',');) fields.push_back(trim(f));
+    double v[4];
+    bool ok = fields.size() == 4;
+    for (std::size_t i = 0; ok && i < 4; ++i) {
+      try {
+        std::size_t used = 0;
+        v[i] = std::stod(fields[i], &used);
+        ok = used == fields[i].size() && std::isfinite(v[i]);
+      } catch (const std::exception&) {
+        ok = false;
+      }
+    }
+    if (!ok) {
+      if (first_content && fields.size() == 4) {  // a header line such as "x,y,z,yaw_rad"
+        first_content = false;
+        continue;
+      }
+      throw std::invalid_argument("poses file '" + path + "' line " + std::to_string(line_no) +
+                                  ": expected 4 finite numbers x,y,z,yaw_rad, got \"" + t + "\"");
+    }
+    first_content = false;
+    Pose pose;
+    pose.p = Eigen::Vector3d(v[0], v[1], v[2]);
+    pose.yaw = v[3];
+    poses.push_back(pose);
+  }
+  if (poses.empty()) throw std::invalid_argument("poses file '" + path + "' holds no poses");
+  return poses;
+}
+
+/// `n` poses evenly spaced from start to goal (inclusive), 1 m above the
+/// ground at each, yaw 0.
+std::vector<Pose> line_poses(const Forest& forest, int n) {
+  std::vector<Pose> poses;
+  for (int i = 0; i < n; ++i) {
+    const double s = n == 1 ? 0.0 : static_cast<double>(i) / (n - 1);
+    Pose pose;
+    pose.p = forest.start + s * (forest.goal - forest.start);
+    pose.p.z() = forest.ground.height(pose.p.x(), pose.p.y()) + 1.0;
+    poses.push_back(pose);
+  }
+  return poses;
+}
+
+/// Turbo-like colour map (polynomial fit of Google's Turbo), x in [0, 1].
+void turbo(double x, std::uint8_t* rgb) {
+  x = std::clamp(x, 0.0, 1.0);
+  const double r = 0.13572138 + x * (4.61539260 + x * (-42.66032258 + x * (132.13108234 + x * (-152.94239396 + x * 59.28637943))));
+  const double g = 0.09140261 + x * (2.19418839 + x * (4.84296658 + x * (-14.18503333 + x * (4.27729857 + x * 2.82956604))));
+  const double b = 0.10667330 + x * (12.64194608 + x * (-60.58204836 + x * (110.36276771 + x * (-89.90310912 + x * 27.34824973))));
+  rgb[0] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(r, 0.0, 1.0)));
+  rgb[1] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(g, 0.0, 1.0)));
+  rgb[2] = static_cast<std::uint8_t>(std::lround(255.0 * std::clamp(b, 0.0, 1.0)));
+}
+
+/// False colour: near red, far blue, no return black.
+void write_preview(const std::string& path, const DepthImage& img, const PinholeIntrinsics& K) {
+  std::vector<std::uint8_t> rgb(img.mm.size() * 3, 0);
+  const double lo = K.min_range * 1000.0, hi = K.max_range * 1000.0;
+  for (std::size_t i = 0; i < img.mm.size(); ++i)
+    if (img.mm[i] != 0) turbo(1.0 - (img.mm[i] - lo) / (hi - lo), &rgb[3 * i]);
+  write_png_rgb8(path, img.width, img.height, rgb.data());
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::string utc_now_iso8601() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json matrix4(const Eigen::Isometry3d& X) {
+  nlohmann::json rows = nlohmann::json::array();
+  // (+ 0.0 turns -0.0 into 0.0 for readability)
+  for (int r = 0; r < 4; ++r) rows.push_back({X(r, 0) + 0.0, X(r, 1) + 0.0, X(r, 2) + 0.0, X(r, 3) + 0.0});
+  return rows;
+}
+
+void write_text_file(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw std::runtime_error("cannot open '" + path.string() + "' for writing");
+    out << text;
+    out.close();
+    if (!out) throw std::runtime_error("error writing '" + path.string() + "'");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string frame_name(std::size_t i, const char* suffix) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "depth_%04zu%s.png", i, suffix);
+  return buf;
+}
+
+double elapsed_ms(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since).count();
+}
+
+void run_render(const RenderOptions& o) {
+  // Resolve and validate everything before writing anything.
+  const ForestSpec spec = o.scene.spec();
+  std::vector<Pose> poses;
+  if (!o.poses_file.empty()) poses = read_poses_csv(o.poses_file);
+  DepthCameraSpec cam_spec;
+  cam_spec.noise.kind = DepthNoise::parse_kind(o.noise);
+  cam_spec.threads = o.threads;
+  DepthCamera camera(cam_spec);  // validates
+
+  const auto t_build = std::chrono::steady_clock::now();
+  const Forest forest = generate_forest(spec, o.scene.seed);
+  const double generate_ms = elapsed_ms(t_build);
+  const auto t_bvh = std::chrono::steady_clock::now();
+  const EmbreeDevice device;
+  const EmbreeScene scene(forest, device);
+  const double bvh_ms = elapsed_ms(t_bvh);
+  if (poses.empty()) poses = line_poses(forest, o.line);
+
+  const fs::path dir(o.out);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output directory '" + dir.string() + "': " + ec.message());
+
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<double> render_ms;
+  DepthImage image;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::uint64_t frame_seed = derive_seed({o.noise_seed, static_cast<std::uint64_t>(i)});
+    const auto t0 = std::chrono::steady_clock::now();
+    camera.render(scene, poses[i].X_WB(), frame_seed, image);
+    render_ms.push_back(elapsed_ms(t0));
+    const std::string name = frame_name(i, "");
+    write_png_gray16((dir / name).string(), image);
+    nlohmann::json f = {{"index", i},
+                        {"file", name},
+                        {"position", vec3(poses[i].p)},
+                        {"yaw_rad", poses[i].yaw},
+                        {"X_WB", matrix4(poses[i].X_WB())},
+                        {"frame_seed", frame_seed},
+                        {"render_ms", render_ms.back()},
+                        {"returns", std::count_if(image.mm.begin(), image.mm.end(), [](std::uint16_t v) { return v != 0; })}};
+    if (!o.no_preview) {
+      const std::string preview = frame_name(i, "_preview");
+      write_preview((dir / preview).string(), image, cam_spec.intrinsics);
+      f["preview"] = preview;
+    }
+    frames.push_back(f);
+  }
+
+  std::vector<double> sorted = render_ms;
+  std::sort(sorted.begin(), sorted.end());
+  const PinholeIntrinsics& K = cam_spec.intrinsics;
+  nlohmann::json j;
+  j["command"] = "render";
+  j["scene"] = {{"family", o.scene.family},
+                {"seed", o.scene.seed},
+                {"spec", forest_spec_to_json(spec)},
+                {"tree_count", forest.trees.size()},
+                {"cone_count", forest.cones.size()},
+                {"bush_count", forest.spheres.size()},
+                {"start", vec3(forest.start)},
+                {"goal", vec3(forest.goal)}};
+  j["camera"] = {{"width", K.width},
+                 {"height", K.height},
+                 {"fx", K.fx},
+                 {"fy", K.fy},
+                 {"cx", K.cx},
+                 {"cy", K.cy},
+                 {"min_range_m", K.min_range},
+                 {"max_range_m", K.max_range},
+                 {"X_BC", matrix4(cam_spec.X_BC)},
+                 {"depth", "z-depth, uint16 mm, 0 = no return"},
+                 {"noise",
+                  {{"kind", DepthNoise::kind_name(cam_spec.noise.kind)},
+                   {"sigma_disparity_px", cam_spec.noise.sigma_disparity_px},
+                   {"baseline_m", cam_spec.noise.baseline_m},
+                   {"dropout_probability", cam_spec.noise.dropout_probability},
+                   {"noise_seed", o.noise_seed}}},
+                 {"threads", cam_spec.threads}};
+  j["poses_source"] = o.poses_file.empty() ? "line" : o.poses_file;
+  j["frames"] = frames;
+  j["timing"] = {{"generate_forest_ms", generate_ms},
+                 {"build_bvh_ms", bvh_ms},
+                 {"render_ms_total", std::accumulate(render_ms.begin(), render_ms.end(), 0.0)},
+                 {"render_ms_median", sorted[sorted.size() / 2]},
+                 {"render_ms_min", sorted.front()},
+                 {"render_ms_max", sorted.back()}};
+  j["provenance"] = {{"git_commit", build_info::kGitCommit},
+                     {"compiler", build_info::kCompiler},
+                     {"compiler_flags", build_info::kCompilerFlags},
+                     {"build_type", build_info::kBuildType},
+                     {"embree_version", device.embree_version()},
+                     {"embree_config", device.config()},
+                     {"cone_kernel_isa", scene.kernel_isa()},
+                     {"host", host_name()},
+                     {"time_utc", utc_now_iso8601()}};
+  write_text_file(dir / "render.json", j.dump(2) + "\n");
+  std::cout << "render: " << poses.size() << " frames of " << o.scene.family << " seed " << o.scene.seed << " ("
+            << forest.trees.size() << " trees), median " << sorted[sorted.size() / 2] << " ms/frame -> "
+            << dir.string() << "\n";
+}
+
+}  // namespace
 
 void add_render_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("render", "(not yet implemented)");
-  sub->callback([] { throw std::runtime_error("render: not yet implemented"); });
+  auto opts = std::make_shared<RenderOptions>();
+  auto* sub = app.add_subcommand(
+      "render", "Render depth images (16-bit PNG, z-depth in mm) of one scene; write DIR/depth_NNNN.png, "
+                "previews and DIR/render.json");
+  add_scene_selection(sub, opts->scene);
+  auto* line = sub->add_option("--line", opts->line, "Number of frames along the start -> goal line, 1 m above ground, yaw 0")
+                   ->check(CLI::Range(1, 1000000))
+                   ->capture_default_str();
+  auto* poses = sub->add_option("--poses", opts->poses_file, "CSV file of body poses: x,y,z,yaw_rad per line")
+                    ->check(CLI::ExistingFile);
+  line->excludes(poses);
+  sub->add_option("--noise", opts->noise, "Depth noise model")->check(CLI::IsMember({"off", "stereo"}))->capture_default_str();
+  sub->add_option("--threads", opts->threads, "Render threads")->check(CLI::Range(1, 256))->capture_default_str();
+  sub->add_option("--noise-seed", opts->noise_seed, "Seed of the depth noise (frame i uses derive_seed({seed, i}))")
+      ->capture_default_str();
+  sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_flag("--no-preview", opts->no_preview, "Do not write the false-colour depth_NNNN_preview.png files");
+  sub->callback([opts] { run_render(*opts); });
 }
 
 }  // namespace rappids::cli

@@ -1,12 +1,90 @@
-#include "bench/cli/commands.hpp"
-
+// `rappids-bench scene`: generate one forest and export it (OBJ, top-down
+// map PNG, and a JSON record of the resolved spec with provenance).
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/cli/commands.hpp"
+#include "bench/cli/scene_options.hpp"
+#include "bench/harness/provenance.hpp"
+#include "scenes/forest_generator.hpp"
+#include "scenes/forest_spec.hpp"
+#include "scenes/forest_spec_json.hpp"
+#include "scenes/obj_export.hpp"
+#include "scenes/top_down_map.hpp"
 
 namespace rappids::cli {
+namespace {
 
-void add_scene_command(CLI::App& app) {
-  auto* sub = app.add_subcommand("scene", "(not yet implemented)");
-  sub->callback([] { throw std::runtime_error("scene: not yet implemented"); });
+struct SceneOptions {
+  SceneSelection scene;
+  std::string out = "out/scene";
+  bool no_obj = false;
+  std::string command_line;
+};
+
+nlohmann::json vec3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+void run_scene(const SceneOptions& o) {
+  // Resolve and validate everything before writing anything.
+  const ForestSpec spec = o.scene.spec();
+  const Forest forest = generate_forest(spec, o.scene.seed);
+
+  const std::filesystem::path dir(o.out);
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create output directory '" + dir.string() + "': " + ec.message());
+
+  nlohmann::json files = nlohmann::json::object();
+  if (!o.no_obj) {
+    write_obj(forest, (dir / "scene.obj").string());
+    files["obj"] = "scene.obj";
+  }
+  TopDownMapOptions map_options;
+  map_options.clearing_radius = spec.clearing_radius;
+  write_map_png(top_down_map(forest, map_options), (dir / "map.png").string());
+  files["map"] = "map.png";
+
+  nlohmann::json j;
+  j["command"] = "scene";
+  j["family"] = o.scene.family;
+  j["seed"] = o.scene.seed;
+  j["spec"] = forest_spec_to_json(spec);
+  j["scene"] = {{"tree_count", forest.trees.size()},
+                {"cone_count", forest.cones.size()},
+                {"bush_count", forest.spheres.size()},
+                {"area_min", {forest.area_min.x(), forest.area_min.y()}},
+                {"area_max", {forest.area_max.x(), forest.area_max.y()}},
+                {"start", vec3(forest.start)},
+                {"goal", vec3(forest.goal)}};
+  j["files"] = files;
+  j["provenance"] = provenance(o.command_line);
+  write_text_file_atomic((dir / "scene.json").string(), j.dump(2) + "\n");
+  std::cout << "scene: " << o.scene.family << " seed " << o.scene.seed << ": " << forest.trees.size() << " trees, "
+            << forest.spheres.size() << " bushes -> " << dir.string() << "\n";
+}
+
+
+}  // namespace
+
+void add_scene_command(CLI::App& app, const std::string& command_line) {
+  auto opts = std::make_shared<SceneOptions>();
+  auto* sub = app.add_subcommand("scene", "Generate one forest scene; write scene.obj, map.png and scene.json");
+  add_scene_selection(sub, opts->scene);
+  sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_flag("--no-obj", opts->no_obj, "Do not write scene.obj");
+  sub->callback([opts, &command_line] {
+    opts->command_line = command_line;
+    run_scene(*opts);
+  });
 }
 
 }  // namespace rappids::cli

@@ -3,12 +3,17 @@
 // cmd_<name>.cpp and registers itself on the top-level CLI11 app; the
 // callback it installs does the work and throws on failure (main turns
 // exceptions into a message on stderr and exit code 1).
+#include <string>
+
 #include <CLI/CLI.hpp>
 
 namespace rappids::cli {
 
-void add_scene_command(CLI::App& app);   // cmd_scene.cpp: export a scene and its map
 void add_render_command(CLI::App& app);  // cmd_render.cpp: depth images of a scene
-void add_check_command(CLI::App& app);   // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
+// Commands that record their command line for provenance get it from main
+// (`command_line` outlives parsing).
+void add_scene_command(CLI::App& app, const std::string& command_line);  // cmd_scene.cpp: a scene and its map
+void add_fly_command(CLI::App& app, const std::string& command_line);    // cmd_fly.cpp: one episode to JSON
+void add_check_command(CLI::App& app, const std::string& command_line);  // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
 
 }  // namespace rappids::cli

@@ -1,6 +1,7 @@
 // rappids-bench: the harness's command-line entry point.
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -9,9 +10,12 @@
 int main(int argc, char** argv) {
   CLI::App app{"rappids-bench: batch benchmark harness for the RAPPIDS planner in procedural forests"};
   app.require_subcommand(1);
-  rappids::cli::add_scene_command(app);
+  std::string command_line = "rappids-bench";
+  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  rappids::cli::add_scene_command(app, command_line);
   rappids::cli::add_render_command(app);
-  rappids::cli::add_check_command(app);
+  rappids::cli::add_check_command(app, command_line);
+  rappids::cli::add_fly_command(app, command_line);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,86 @@
+#include "bench/harness/config_json.hpp"
+
+namespace rappids {
+
+nlohmann::json to_json(const StrategyParams& p) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [k, v] : p.values()) j[k] = v;
+  return j;
+}
+
+nlohmann::json to_json(const VariantSpec& v) {
+  return {{"name", v.name},
+          {"sampler", v.sampler},
+          {"sampler_params", to_json(v.sampler_params)},
+          {"utility", v.utility},
+          {"utility_params", to_json(v.utility_params)},
+          {"acceleration", to_string(v.acceleration)},
+          {"yaw", to_string(v.yaw)},
+          {"velocity_check", v.velocity_check ? "per-axis" : "off"},
+          {"v_max_mps", v.v_max_mps},
+          {"thrust_adaptation", to_string(v.adaptation)}};
+}
+
+nlohmann::json to_json(const EpisodeConfig& c) {
+  const PlannerConfig& p = c.planner;
+  const CollisionCheckerConfig& cc = p.collision;
+  const PinholeIntrinsics& k = c.camera.intrinsics;
+  const DepthNoise& n = c.camera.noise;
+  const EpisodeSettings& s = c.settings;
+  const Eigen::Vector3d mount = c.camera.X_BC.translation();
+  return {
+      {"planner",
+       {{"sampler", p.sampler},
+        {"sampler_params", to_json(p.sampler_params)},
+        {"utility", p.utility},
+        {"utility_params", to_json(p.utility_params)},
+        {"input_limits",
+         {{"f_min", p.input_limits.f_min},
+          {"f_max", p.input_limits.f_max},
+          {"w_max", p.input_limits.w_max},
+          {"min_section_time", p.input_limits.min_section_time}}},
+        {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}},
+        {"collision",
+         {{"planning_radius", cc.planning_radius},
+          {"min_check_distance", cc.min_check_distance},
+          {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free-to-max-range" : "occupied-at-min-range"},
+          {"max_pyramids", cc.max_pyramids},
+          {"pyramid_time_budget_s", cc.pyramid_time_budget_s},
+          {"pixel_buffer", cc.pixel_buffer}}},
+        {"budget", {{"max_candidates", p.budget.max_candidates}, {"max_time_s", p.budget.max_time_s}}}}},
+      {"vehicle",
+       {{"mass_kg", c.vehicle.vehicle.mass_kg},
+        {"acceleration_source", to_string(c.vehicle.acceleration_source)},
+        {"thrust_adaptation", to_string(c.vehicle.adaptation.mode)},
+        {"battery_capacity_Ah", c.vehicle.battery.capacity_Ah},
+        {"battery_initial_soc", c.vehicle.battery.initial_soc},
+        {"physics_dt_s", c.vehicle.physics_dt_s},
+        {"control_dt_s", c.vehicle.control_dt_s}}},
+      {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
+      {"camera",
+       {{"width", k.width},
+        {"height", k.height},
+        {"fx", k.fx},
+        {"fy", k.fy},
+        {"cx", k.cx},
+        {"cy", k.cy},
+        {"min_range", k.min_range},
+        {"max_range", k.max_range},
+        {"mount_p_BC", {mount.x(), mount.y(), mount.z()}},
+        {"noise", n.kind == DepthNoise::Kind::kOff ? "off" : "stereo"},
+        {"sigma_disparity_px", n.sigma_disparity_px},
+        {"baseline_m", n.baseline_m},
+        {"dropout_probability", n.dropout_probability}}},
+      {"settings",
+       {{"time_limit_s", s.time_limit_s},
+        {"camera_rate_hz", s.camera_rate_hz},
+        {"camera_latency_s", s.camera_latency_s},
+        {"control_rate_hz", s.control_rate_hz},
+        {"physical_radius_m", s.physical_radius_m},
+        {"stop_planning_radius_m", s.stop_planning_radius_m},
+        {"goal_tolerance_m", s.goal_tolerance_m},
+        {"goal_speed_mps", s.goal_speed_mps},
+        {"min_tail_time_s", s.min_tail_time_s}}}};
+}
+
+}  // namespace rappids

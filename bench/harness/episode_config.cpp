@@ -1,0 +1,41 @@
+#include "bench/harness/episode_config.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rappids {
+namespace {
+
+void require(bool ok, const char* field, double value) {
+  if (!ok) throw std::invalid_argument(std::string("EpisodeSettings.") + field + " is invalid: " + std::to_string(value));
+}
+
+}  // namespace
+
+void EpisodeSettings::validate() const {
+  require(std::isfinite(time_limit_s) && time_limit_s > 0, "time_limit_s", time_limit_s);
+  require(std::isfinite(control_rate_hz) && control_rate_hz > 0 && control_rate_hz <= 1000, "control_rate_hz",
+          control_rate_hz);
+  require(std::isfinite(camera_rate_hz) && camera_rate_hz > 0 && camera_rate_hz <= control_rate_hz,
+          "camera_rate_hz (must be in (0, control_rate_hz])", camera_rate_hz);
+  require(std::isfinite(camera_latency_s) && camera_latency_s >= 0 && camera_latency_s < 1.0, "camera_latency_s",
+          camera_latency_s);
+  require(std::isfinite(physical_radius_m) && physical_radius_m > 0, "physical_radius_m", physical_radius_m);
+  require(std::isfinite(stop_planning_radius_m) && stop_planning_radius_m >= 0, "stop_planning_radius_m",
+          stop_planning_radius_m);
+  require(std::isfinite(goal_tolerance_m) && goal_tolerance_m > 0, "goal_tolerance_m", goal_tolerance_m);
+  require(std::isfinite(goal_speed_mps) && goal_speed_mps > 0, "goal_speed_mps", goal_speed_mps);
+  require(std::isfinite(min_tail_time_s) && min_tail_time_s >= 0, "min_tail_time_s", min_tail_time_s);
+  require(std::isfinite(bounds_margin_m) && bounds_margin_m > 0, "bounds_margin_m", bounds_margin_m);
+}
+
+void EpisodeConfig::validate() const {
+  planner.validate();
+  vehicle.validate();
+  yaw.validate();
+  camera.validate();
+  settings.validate();
+}
+
+}  // namespace rappids

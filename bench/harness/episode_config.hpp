@@ -1,0 +1,41 @@
+#pragma once
+// Everything one closed-loop episode needs besides the scene: the planner
+// variant, the vehicle, the camera, and the episode's own settings.
+#include <string>
+
+#include "bench/sim/vehicle.hpp"
+#include "bench/sim/yaw_policy.hpp"
+#include "planners/planner.hpp"
+#include "scenes/depth_camera.hpp"
+
+namespace rappids {
+
+/// The flight task and its loop timing. Defaults: the paper's experiment
+/// (DESIGN.md section 7): start hovering at the forest's start (1 m above
+/// the ground at the forest edge), goal 30 m ahead, planning radius 0.6 m in
+/// the planner config, physical radius 0.3 m here.
+struct EpisodeSettings {
+  double time_limit_s = 40.0;          ///< simulated time before `timeout` [s]
+  double camera_rate_hz = 30.0;        ///< depth frames per second (<= control rate) [Hz]
+  double camera_latency_s = 0.0;       ///< image age when the planner gets it [s], >= 0
+  double control_rate_hz = 100.0;      ///< control (and planning) rate, the paper's 100 Hz [Hz]
+  double physical_radius_m = 0.3;      ///< collision radius against ground truth [m]
+  double stop_planning_radius_m = 1.0; ///< planning stops within this distance of the goal [m]
+  double goal_tolerance_m = 1.0;       ///< `reached`: within this distance of the goal ...
+  double goal_speed_mps = 0.5;         ///< ... and slower than this [m/s]
+  double min_tail_time_s = 0.1;        ///< a tail shorter than this no longer competes [s]
+  double bounds_margin_m = 15.0;       ///< `diverged` beyond the forest area plus this [m]
+  bool record_frames = true;           ///< keep the per-frame records
+  void validate() const;
+};
+
+struct EpisodeConfig {
+  PlannerConfig planner;
+  VehicleConfig vehicle;
+  YawPolicyConfig yaw;
+  DepthCameraSpec camera;
+  EpisodeSettings settings;
+  void validate() const;
+};
+
+}  // namespace rappids

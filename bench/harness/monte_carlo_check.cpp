@@ -1,0 +1,672 @@
+#include "bench/harness/monte_carlo_check.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "planners/planner.hpp"
+#include "planners/velocity_admissibility.hpp"
+#include "scenes/depth_camera.hpp"
+#include "scenes/embree_device.hpp"
+#include "scenes/embree_scene.hpp"
+#include "scenes/forest_generator.hpp"
+#include "scenes/forest_spec.hpp"
+#include "scenes/ground_truth.hpp"
+
+namespace rappids {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& field, double value) {
+  throw std::invalid_argument(field + " is invalid: " + std::to_string(value));
+}
+
+// derive_seed tags, so that no two streams collide.
+constexpr std::uint64_t kTagSource[2] = {0x5359'4e54ULL /*synthetic*/, 0x464f'5245ULL /*forest*/};
+enum Tag : std::uint64_t {
+  kImage = 1, kForest = 2, kPose = 3, kFrameNoise = 4,
+  kTiming = 11, kBudget = 12, kConservativeness = 13, kPlannerSeed = 14,
+};
+std::uint64_t source_tag(CheckSceneSource s) { return kTagSource[s == CheckSceneSource::kForest ? 1 : 0]; }
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+const char* to_string(CheckSceneSource s) {
+  return s == CheckSceneSource::kForest ? "forest" : "synthetic";
+}
+
+CheckSceneSource check_scene_source_from_string(const std::string& name) {
+  if (name == "synthetic") return CheckSceneSource::kSynthetic;
+  if (name == "forest") return CheckSceneSource::kForest;
+  throw std::invalid_argument("scene source must be synthetic or forest, got '" + name + "'");
+}
+
+// ---------------------------------------------------------------------------
+// Specs
+
+void SyntheticImageSpec::validate() const {
+  if (!(obstacles >= 0 && obstacles <= 1000)) bad("SyntheticImageSpec.obstacles", obstacles);
+  if (!(width > 0.0 && std::isfinite(width))) bad("SyntheticImageSpec.width", width);
+  if (!(depth_min > 0.0 && std::isfinite(depth_min))) bad("SyntheticImageSpec.depth_min", depth_min);
+  if (!(depth_max >= depth_min && depth_max <= 65.0)) bad("SyntheticImageSpec.depth_max", depth_max);
+}
+
+void ForestViewSpec::validate() const {
+  (void)ForestSpec::preset(preset);  // throws for an unknown name
+  if (!(body_height > 0.0 && std::isfinite(body_height))) bad("ForestViewSpec.body_height", body_height);
+  if (!(std::isfinite(x_min))) bad("ForestViewSpec.x_min", x_min);
+  if (!(x_max > x_min && std::isfinite(x_max))) bad("ForestViewSpec.x_max", x_max);
+  if (!(y_half >= 0.0 && std::isfinite(y_half))) bad("ForestViewSpec.y_half", y_half);
+  if (!(min_clearance >= 0.0 && std::isfinite(min_clearance))) bad("ForestViewSpec.min_clearance", min_clearance);
+}
+
+void CheckTrajectoryDistribution::validate() const {
+  if (!(v_lateral >= 0.0 && std::isfinite(v_lateral))) bad("CheckTrajectoryDistribution.v_lateral", v_lateral);
+  if (!(v_forward_max >= 0.0 && std::isfinite(v_forward_max)))
+    bad("CheckTrajectoryDistribution.v_forward_max", v_forward_max);
+  if (!(a_lateral >= 0.0 && std::isfinite(a_lateral))) bad("CheckTrajectoryDistribution.a_lateral", a_lateral);
+  if (!(fov_margin >= 0.0 && fov_margin < 0.5)) bad("CheckTrajectoryDistribution.fov_margin", fov_margin);
+  endpoints.validate();
+}
+
+CollisionCheckerConfig MonteCarloCheckConfig::default_collision() {
+  CollisionCheckerConfig c;
+  c.planning_radius = 0.46;
+  c.min_check_distance = 1.0;
+  return c;
+}
+
+std::vector<double> MonteCarloCheckConfig::log_spaced(double lo, double hi, int n) {
+  if (!(lo > 0.0 && hi >= lo && n >= 1)) throw std::invalid_argument("log_spaced needs 0 < lo <= hi and n >= 1");
+  if (n == 1) return {lo};
+  std::vector<double> v(static_cast<std::size_t>(n));
+  const double step = std::log(hi / lo) / (n - 1);
+  for (int i = 0; i < n; ++i) v[static_cast<std::size_t>(i)] = lo * std::exp(step * i);
+  v.back() = hi;
+  return v;
+}
+
+void MonteCarloCheckConfig::validate() const {
+  intrinsics.validate();
+  collision.validate();
+  trajectories.validate();
+  synthetic.validate();
+  forest.validate();
+  if (!(scenes >= 1)) bad("MonteCarloCheckConfig.scenes", scenes);
+  if (!(timing_trajectories >= 1)) bad("MonteCarloCheckConfig.timing_trajectories", timing_trajectories);
+  if (!(timing_pyramid_time_s == -1.0 || (timing_pyramid_time_s > 0.0 && std::isfinite(timing_pyramid_time_s))))
+    bad("MonteCarloCheckConfig.timing_pyramid_time_s", timing_pyramid_time_s);
+  if (budgets_s.empty()) throw std::invalid_argument("MonteCarloCheckConfig.budgets_s is empty");
+  for (double b : budgets_s)
+    if (!(b > 0.0 && b <= 10.0)) bad("MonteCarloCheckConfig.budgets_s[]", b);
+  input_limits.validate();
+  if (max_pyramids.empty()) throw std::invalid_argument("MonteCarloCheckConfig.max_pyramids is empty");
+  for (int c : max_pyramids)
+    if (!(c == -1 || c > 0)) bad("MonteCarloCheckConfig.max_pyramids[]", c);
+  if (!(conservativeness_trajectories >= 1))
+    bad("MonteCarloCheckConfig.conservativeness_trajectories", conservativeness_trajectories);
+  if (!(brute_force_spacing > 0.0 && brute_force_spacing <= 0.1))
+    bad("MonteCarloCheckConfig.brute_force_spacing", brute_force_spacing);
+}
+
+// ---------------------------------------------------------------------------
+// Images, states, trajectories
+
+DepthImage make_synthetic_image(const PinholeIntrinsics& K, const SyntheticImageSpec& spec, Rng& rng) {
+  K.validate();
+  spec.validate();
+  DepthImage img(K.width, K.height);
+  for (int j = 0; j < spec.obstacles; ++j) {
+    const double depth = rng.uniform(spec.depth_min, spec.depth_max);
+    const int col = static_cast<int>(rng.below(static_cast<std::uint64_t>(K.width)));
+    const double angle = spec.vertical ? 90.0 : rng.uniform(0.0, 180.0);  // [deg], of the long axis
+    // Centre on the image diagonal, as the original (integer pixel coordinates).
+    const double cu = col;
+    const double cv = std::floor(static_cast<double>(K.height) / K.width * col);
+    const double half_px = 0.5 * K.fx * spec.width / depth;
+    const double th = angle * 3.14159265358979323846 / 180.0;
+    const double nx = -std::sin(th), ny = std::cos(th);  // normal of the long axis
+    const auto mm = static_cast<std::uint16_t>(std::lround(depth * 1000.0));
+    for (int y = 0; y < K.height; ++y) {
+      for (int x = 0; x < K.width; ++x) {
+        const double dist = (x + 0.5 - cu) * nx + (y + 0.5 - cv) * ny;
+        if (std::abs(dist) > half_px) continue;
+        std::uint16_t& p = img.at(x, y);
+        if (p == 0 || mm < p) p = mm;
+      }
+    }
+  }
+  return img;
+}
+
+CheckInitialState draw_check_state(const CheckTrajectoryDistribution& d, Rng& rng) {
+  CheckInitialState s;
+  const double vx = rng.uniform(-d.v_lateral, d.v_lateral);
+  const double vy = rng.uniform(-d.v_lateral, d.v_lateral);
+  const double vz = rng.uniform(0.0, d.v_forward_max);
+  const double ay = rng.uniform(-d.a_lateral, d.a_lateral);
+  s.v0_C = Eigen::Vector3d(vx, vy, vz);
+  s.a0_C = Eigen::Vector3d(0.0, -ay, 0.0);
+  return s;
+}
+
+std::vector<Trajectory> draw_check_trajectories(const CheckTrajectoryDistribution& d, const PinholeIntrinsics& K,
+                                                const CheckInitialState& state, int n, Rng& rng) {
+  FovSampler sampler(d.fov_margin, d.endpoints);
+  SamplerContext ctx;
+  ctx.intrinsics = &K;
+  ctx.v0_C = state.v0_C;
+  ctx.a0_C = state.a0_C;
+  sampler.begin_frame(ctx);
+  std::vector<Trajectory> out;
+  out.reserve(static_cast<std::size_t>(std::max(0, n)));
+  for (int i = 0; i < n; ++i) {
+    const Candidate c = sampler.sample(ctx, rng);
+    out.emplace_back(Eigen::Vector3d::Zero(), state.v0_C, state.a0_C, c.pT_C, c.T);
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Brute force
+
+DepthImageBruteForce::DepthImageBruteForce(const DepthImage& depth, const PinholeIntrinsics& K,
+                                           NoReturnPolicy policy)
+    : K_(K) {
+  K.validate();
+  if (depth.width != K.width || depth.height != K.height ||
+      depth.mm.size() != static_cast<std::size_t>(K.width) * K.height)
+    throw std::invalid_argument("DepthImageBruteForce: image size does not match the intrinsics");
+  w_ = K.width;
+  h_ = K.height;
+  a_.resize(static_cast<std::size_t>(w_));
+  b_.resize(static_cast<std::size_t>(h_));
+  for (int c = 0; c < w_; ++c) a_[static_cast<std::size_t>(c)] = (c + 0.5 - K.cx) / K.fx;
+  for (int r = 0; r < h_; ++r) b_[static_cast<std::size_t>(r)] = (r + 0.5 - K.cy) / K.fy;
+  const std::size_t n = depth.mm.size();
+  occ_.resize(n);
+  pt_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint16_t mm = depth.mm[i];
+    if (mm != 0) {
+      occ_[i] = pt_[i] = mm * 1e-3;
+    } else if (policy == NoReturnPolicy::kFreeToMaxRange) {
+      occ_[i] = K.max_range;
+      pt_[i] = kNaN;
+    } else {
+      occ_[i] = pt_[i] = K.min_range;
+    }
+  }
+  bw_ = (w_ + kBlock - 1) / kBlock;
+  bh_ = (h_ + kBlock - 1) / kBlock;
+  block_occ_.assign(static_cast<std::size_t>(bw_) * bh_, kInf);
+  sw_ = (w_ + kSuper - 1) / kSuper;
+  sh_ = (h_ + kSuper - 1) / kSuper;
+  super_occ_.assign(static_cast<std::size_t>(sw_) * sh_, kInf);
+  for (int r = 0; r < h_; ++r)
+    for (int c = 0; c < w_; ++c) {
+      const double o = occ_[static_cast<std::size_t>(r) * w_ + c];
+      double& bo = block_occ_[static_cast<std::size_t>(r / kBlock) * bw_ + c / kBlock];
+      bo = std::min(bo, o);
+      double& so = super_occ_[static_cast<std::size_t>(r / kSuper) * sw_ + c / kSuper];
+      so = std::min(so, o);
+    }
+}
+
+namespace {
+// Pixel index range [lo, hi] whose centres (index + 0.5) can lie in [smin, smax].
+void centre_range(double smin, double smax, int size, int& lo, int& hi) {
+  lo = std::max(0, static_cast<int>(std::ceil(smin - 0.5)));
+  hi = std::min(size - 1, static_cast<int>(std::floor(smax - 0.5)));
+}
+}  // namespace
+
+DepthImageBruteForce::BallHits DepthImageBruteForce::ball(const Eigen::Vector3d& p, double R) const {
+  BallHits hits;
+  const double px = p.x(), py = p.y(), pz = p.z();
+  const double zfar = pz + R;  // no ray meets the ball deeper than this
+  int c0 = 0, c1 = w_ - 1, r0 = 0, r1 = h_ - 1;
+  if (pz - R > 0.0) {
+    // Every point of the ball has x / z between the extremes at the corners
+    // of [px - R, px + R] x [pz - R, pz + R] (likewise y / z).
+    const double zl = pz - R, zh = pz + R;
+    const double xs[4] = {(px - R) / zl, (px - R) / zh, (px + R) / zl, (px + R) / zh};
+    const double ys[4] = {(py - R) / zl, (py - R) / zh, (py + R) / zl, (py + R) / zh};
+    const double xmin = *std::min_element(xs, xs + 4), xmax = *std::max_element(xs, xs + 4);
+    const double ymin = *std::min_element(ys, ys + 4), ymax = *std::max_element(ys, ys + 4);
+    centre_range(K_.fx * xmin + K_.cx, K_.fx * xmax + K_.cx, w_, c0, c1);
+    centre_range(K_.fy * ymin + K_.cy, K_.fy * ymax + K_.cy, h_, r0, r1);
+    if (c0 > c1 || r0 > r1) return hits;
+  }
+  const double cpp = p.squaredNorm() - R * R;
+  for (int sy = r0 / kSuper; sy <= r1 / kSuper; ++sy) {
+    for (int sx = c0 / kSuper; sx <= c1 / kSuper; ++sx) {
+      if (super_occ_[static_cast<std::size_t>(sy) * sw_ + sx] >= zfar) continue;
+      const int by0 = std::max(r0, sy * kSuper) / kBlock, by1 = std::min(r1, sy * kSuper + kSuper - 1) / kBlock;
+      const int bx0 = std::max(c0, sx * kSuper) / kBlock, bx1 = std::min(c1, sx * kSuper + kSuper - 1) / kBlock;
+      for (int by = by0; by <= by1; ++by) {
+        for (int bx = bx0; bx <= bx1; ++bx) {
+          if (block_occ_[static_cast<std::size_t>(by) * bw_ + bx] >= zfar) continue;
+          const int y0 = std::max(r0, by * kBlock), y1 = std::min(r1, by * kBlock + kBlock - 1);
+          const int x0 = std::max(c0, bx * kBlock), x1 = std::min(c1, bx * kBlock + kBlock - 1);
+          for (int y = y0; y <= y1; ++y) {
+            const double b = b_[static_cast<std::size_t>(y)];
+            const std::size_t row = static_cast<std::size_t>(y) * w_;
+            for (int x = x0; x <= x1; ++x) {
+              const double occ = occ_[row + x];
+              if (occ >= zfar) continue;
+              // The ray z (a, b, 1) is inside the ball for z in (zn, zf):
+              // k2 z^2 - 2 g z + |p|^2 - R^2 < 0.
+              const double a = a_[static_cast<std::size_t>(x)];
+              const double k2 = a * a + b * b + 1.0;
+              const double g = a * px + b * py + pz;
+              const double disc = g * g - k2 * cpp;
+              if (!(disc > 0.0)) continue;
+              const double sq = std::sqrt(disc);
+              const double zf = (g + sq) / k2;
+              if (!(occ < zf)) continue;
+              hits.occluded = true;
+              const double d = pt_[row + x];
+              if (d < zf && d > (g - sq) / k2) {  // false for NaN (no point)
+                hits.point = true;
+                return hits;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  return hits;
+}
+
+void DepthImageBruteForce::visit(const Trajectory& traj, double ta, double tb, double vmax, double radius,
+                                 double m, double spacing, Verdict& v) const {
+  if (!v.clear_of_points && !v.clear_of_occlusion) return;
+  const double tm = 0.5 * (ta + tb);
+  const double L = vmax * (tb - ta) * 0.5;  // every point of the interval is within L of p(tm)
+  const Eigen::Vector3d p = traj.position(tm);
+  if (p.z() + L < m) return;  // the whole interval is shallower than m
+  if (2.0 * L <= spacing) {
+    if (p.z() < m) return;
+    const BallHits hits = ball(p, radius);
+    if (hits.point) v.clear_of_points = false;
+    if (hits.occluded) v.clear_of_occlusion = false;
+    return;
+  }
+  const BallHits hits = ball(p, radius + L);
+  const bool relevant = (v.clear_of_points && hits.point) || (v.clear_of_occlusion && hits.occluded);
+  if (!relevant) return;
+  visit(traj, ta, tm, vmax, radius, m, spacing, v);
+  visit(traj, tm, tb, vmax, radius, m, spacing, v);
+}
+
+DepthImageBruteForce::Verdict DepthImageBruteForce::classify(const Trajectory& traj, double radius, double m,
+                                                             double margin_px, double spacing) const {
+  if (!(radius > 0.0 && m > 0.0 && spacing > 0.0 && margin_px >= 0.0))
+    throw std::invalid_argument("DepthImageBruteForce::classify: needs radius, min_check_distance, spacing > 0");
+  Verdict v;
+  const double T = traj.duration();
+  // A bound on the speed: the norm of the per-axis maxima of |v_i|.
+  const double vmax = max_abs_axis_velocity(traj).norm() * (1.0 + 1e-9) + 1e-12;
+  const double length = vmax * T;
+  // Field of view at <= spacing.
+  const int nf = std::max(1, static_cast<int>(std::ceil(length / spacing)));
+  for (int k = 0; k <= nf; ++k) {
+    const Eigen::Vector3d p = traj.position(T * k / nf);
+    if (p.z() < m) continue;
+    const double u = K_.fx * p.x() / p.z() + K_.cx, w = K_.fy * p.y() / p.z() + K_.cy;
+    if (!(u >= margin_px && u <= w_ - margin_px && w >= margin_px && w <= h_ - margin_px)) {
+      v.in_fov = false;
+      break;
+    }
+  }
+  // Distances: intervals of at most 10 cm of path, refined where needed.
+  const int n0 = std::max(1, static_cast<int>(std::ceil(length / 0.1)));
+  for (int k = 0; k < n0; ++k) visit(traj, T * k / n0, T * (k + 1) / n0, vmax, radius, m, spacing, v);
+  return v;
+}
+
+// ---------------------------------------------------------------------------
+// Statistics and scenes
+
+SampleStats sample_stats(std::vector<double> values) {
+  SampleStats s;
+  s.count = static_cast<int>(values.size());
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  s.min = values.front();
+  s.max = values.back();
+  s.median = values[values.size() / 2];
+  s.mean = std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size());
+  return s;
+}
+
+nlohmann::json to_json(const SampleStats& s) {
+  return {{"count", s.count}, {"mean", s.mean}, {"median", s.median}, {"min", s.min}, {"max", s.max}};
+}
+
+CheckScene make_check_scene(CheckSceneSource source, const MonteCarloCheckConfig& config, int index) {
+  const std::uint64_t tag = source_tag(source);
+  const auto idx = static_cast<std::uint64_t>(index);
+  CheckScene out;
+  if (source == CheckSceneSource::kSynthetic) {
+    Rng rng(derive_seed({config.seed, tag, idx, kImage}));
+    out.depth = make_synthetic_image(config.intrinsics, config.synthetic, rng);
+    return out;
+  }
+  const ForestSpec spec = ForestSpec::preset(config.forest.preset);
+  out.forest_seed = derive_seed({config.seed, tag, idx, kForest});
+  const GroundTruth truth(generate_forest(spec, out.forest_seed));
+  Rng rng(derive_seed({config.seed, tag, idx, kPose}));
+  Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
+  bool ok = false;
+  for (int attempt = 0; attempt < 10000 && !ok; ++attempt) {
+    const double x = rng.uniform(config.forest.x_min, config.forest.x_max);
+    const double y = rng.uniform(-config.forest.y_half, config.forest.y_half);
+    p_WB = Eigen::Vector3d(x, y, truth.forest().ground.height(x, y) + config.forest.body_height);
+    ok = truth.clearance(p_WB) >= config.forest.min_clearance;
+  }
+  if (!ok) throw std::runtime_error("make_check_scene: no pose with the required clearance in forest scene " +
+                                    std::to_string(index));
+  const EmbreeDevice device;
+  const EmbreeScene scene(truth.forest(), device);
+  DepthCameraSpec cam_spec;
+  cam_spec.intrinsics = config.intrinsics;
+  DepthCamera camera(cam_spec);
+  Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();  // body x along world +x, z up
+  X_WB.translation() = p_WB;
+  out.depth = camera.render(scene, X_WB, derive_seed({config.seed, tag, idx, kFrameNoise}));
+  out.X_WC = camera.camera_pose(X_WB);
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// The tests
+
+TimingCheckResult run_timing_check(CheckSceneSource source, const MonteCarloCheckConfig& config) {
+  config.validate();
+  TimingCheckResult r;
+  r.source = source;
+  r.trajectories_per_scene = config.timing_trajectories;
+  CollisionCheckerConfig cc = config.collision;
+  cc.pyramid_time_budget_s = config.timing_pyramid_time_s;
+  PyramidCollisionChecker checker(cc);
+  for (int i = 0; i < config.scenes; ++i) {
+    const CheckScene scene = make_check_scene(source, config, i);
+    Rng rng(derive_seed({config.seed, source_tag(source), static_cast<std::uint64_t>(i), kTiming}));
+    const CheckInitialState state = draw_check_state(config.trajectories, rng);
+    const std::vector<Trajectory> trajs =
+        draw_check_trajectories(config.trajectories, config.intrinsics, state, config.timing_trajectories, rng);
+    checker.reset(scene.depth, config.intrinsics);
+    int free = 0;
+    const Clock::time_point t0 = Clock::now();
+    for (const Trajectory& t : trajs) free += checker.is_collision_free(t) ? 1 : 0;
+    const double total = std::chrono::duration<double>(Clock::now() - t0).count();
+    const double check = std::max(0.0, total - checker.stats().inflation_time_s);
+    r.ns_per_check.push_back(1e9 * check / static_cast<double>(trajs.size()));
+    r.pyramids.push_back(checker.stats().pyramids_built);
+    r.free_fraction.push_back(static_cast<double>(free) / static_cast<double>(trajs.size()));
+  }
+  return r;
+}
+
+nlohmann::json to_json(const TimingCheckResult& r) {
+  nlohmann::json j;
+  j["source"] = to_string(r.source);
+  j["scenes"] = r.ns_per_check.size();
+  j["trajectories_per_scene"] = r.trajectories_per_scene;
+  j["ns_per_check"] = to_json(sample_stats(r.ns_per_check));
+  j["pyramids_per_scene"] = to_json(sample_stats(r.pyramids));
+  j["free_fraction"] = to_json(sample_stats(r.free_fraction));
+  j["per_scene"] = {{"ns_per_check", r.ns_per_check}, {"pyramids", r.pyramids}, {"free_fraction", r.free_fraction}};
+  return j;
+}
+
+BudgetCheckResult run_budget_check(CheckSceneSource source, const MonteCarloCheckConfig& config) {
+  config.validate();
+  BudgetCheckResult r;
+  r.source = source;
+  r.budgets_s = config.budgets_s;
+  const std::size_t nb = config.budgets_s.size();
+  r.candidates.assign(nb, {});
+  r.pyramids.assign(nb, {});
+  r.found.assign(nb, 0);
+  std::vector<std::unique_ptr<Planner>> planners;
+  for (double b : config.budgets_s) {
+    PlannerConfig pc;
+    const CheckTrajectoryDistribution& d = config.trajectories;
+    pc.sampler = d.fov_margin == 0.0 ? "full-fov" : "fov-margin";
+    pc.sampler_params = StrategyParams{{"d_min", d.endpoints.d_min},
+                                       {"d_max", d.endpoints.d_max},
+                                       {"T_min", d.endpoints.T_min},
+                                       {"T_max", d.endpoints.T_max}};
+    if (d.fov_margin != 0.0) pc.sampler_params.set("margin", d.fov_margin);
+    pc.utility = "exploration";  // the original: fastest progress along z_C
+    pc.input_limits = config.input_limits;
+    pc.velocity_limit.enabled = false;  // the original has no velocity check
+    pc.collision = config.collision;
+    pc.budget.max_candidates = -1;
+    pc.budget.max_time_s = b;
+    pc.measure_stage_times = false;
+    planners.push_back(std::make_unique<Planner>(pc));
+  }
+  for (int i = 0; i < config.scenes; ++i) {
+    const CheckScene scene = make_check_scene(source, config, i);
+    const auto idx = static_cast<std::uint64_t>(i);
+    Rng rng(derive_seed({config.seed, source_tag(source), idx, kBudget}));
+    const CheckInitialState state = draw_check_state(config.trajectories, rng);
+    PlannerInput in;
+    in.depth = &scene.depth;
+    in.intrinsics = config.intrinsics;
+    in.v0_C = state.v0_C;
+    in.a0_C = state.a0_C;
+    in.goal_C = Eigen::Vector3d(0.0, 0.0, 100.0);  // exploration direction z_C
+    for (std::size_t k = 0; k < nb; ++k) {
+      in.seed = derive_seed({config.seed, source_tag(source), idx, kPlannerSeed, k});
+      const PlanResult res = planners[k]->plan(in);
+      r.candidates[k].push_back(res.candidates);
+      r.pyramids[k].push_back(res.pyramids_built);
+      r.found[k] += res.found ? 1 : 0;
+    }
+  }
+  return r;
+}
+
+nlohmann::json to_json(const BudgetCheckResult& r) {
+  nlohmann::json j;
+  j["source"] = to_string(r.source);
+  j["scenes"] = r.candidates.empty() ? 0 : r.candidates.front().size();
+  j["budgets_s"] = r.budgets_s;
+  nlohmann::json per = nlohmann::json::array();
+  std::vector<double> means, medians;
+  for (std::size_t k = 0; k < r.budgets_s.size(); ++k) {
+    const SampleStats c = sample_stats(r.candidates[k]);
+    means.push_back(c.mean);
+    medians.push_back(c.median);
+    per.push_back({{"budget_s", r.budgets_s[k]},
+                   {"candidates", to_json(c)},
+                   {"pyramids", to_json(sample_stats(r.pyramids[k]))},
+                   {"scenes_with_trajectory", r.found[k]}});
+  }
+  j["candidates_mean"] = means;
+  j["candidates_median"] = medians;
+  j["per_budget"] = per;
+  return j;
+}
+
+double ConservativenessTally::share_of_free_called_collision() const {
+  return truly_free > 0 ? static_cast<double>(free_called_collision) / static_cast<double>(truly_free) : 0.0;
+}
+
+double ConservativenessTally::share_of_called_collision_truly_free() const {
+  const long called = free_called_collision + collision_called_collision;
+  return called > 0 ? static_cast<double>(free_called_collision) / static_cast<double>(called) : 0.0;
+}
+
+ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, const MonteCarloCheckConfig& config) {
+  config.validate();
+  ConservativenessCheckResult r;
+  r.source = source;
+  r.trajectories_per_scene = config.conservativeness_trajectories;
+  r.scenes = config.scenes;
+  const CollisionCheckerConfig& base = config.collision;
+  // The checker keeps its pyramids this many pixels inside the image; the
+  // brute force's field of view is the same area.
+  const double margin_px =
+      base.fov_clearance > 0.0
+          ? std::ceil(std::max(config.intrinsics.fx, config.intrinsics.fy) * base.fov_clearance / base.min_check_distance)
+          : 0.0;
+  std::vector<PyramidCollisionChecker> checkers;
+  for (int cap : config.max_pyramids) {
+    CollisionCheckerConfig c = base;
+    c.max_pyramids = cap;
+    checkers.emplace_back(c);
+    ConservativenessCapResult cr;
+    cr.max_pyramids = cap;
+    r.caps.push_back(cr);
+  }
+  auto tally = [](ConservativenessTally& t, bool truly_free, bool called_free) {
+    if (truly_free) ++t.truly_free;
+    if (!called_free && truly_free) ++t.free_called_collision;
+    if (!called_free && !truly_free) ++t.collision_called_collision;
+    if (called_free && !truly_free) ++t.false_free;
+  };
+  for (int i = 0; i < config.scenes; ++i) {
+    const CheckScene scene = make_check_scene(source, config, i);
+    const DepthImageBruteForce brute(scene.depth, config.intrinsics, base.no_return);
+    Rng rng(derive_seed({config.seed, source_tag(source), static_cast<std::uint64_t>(i), kConservativeness}));
+    const CheckInitialState state = draw_check_state(config.trajectories, rng);
+    const std::vector<Trajectory> trajs = draw_check_trajectories(
+        config.trajectories, config.intrinsics, state, config.conservativeness_trajectories, rng);
+    std::vector<DepthImageBruteForce::Verdict> verdicts;
+    verdicts.reserve(trajs.size());
+    for (const Trajectory& t : trajs)
+      verdicts.push_back(
+          brute.classify(t, base.planning_radius, base.min_check_distance, margin_px, config.brute_force_spacing));
+    for (std::size_t c = 0; c < checkers.size(); ++c) {
+      PyramidCollisionChecker& checker = checkers[c];
+      ConservativenessCapResult& cr = r.caps[c];
+      checker.reset(scene.depth, config.intrinsics);
+      for (std::size_t j = 0; j < trajs.size(); ++j) {
+        const bool called_free = checker.is_collision_free(trajs[j]);
+        ++cr.trajectories;
+        if (called_free) ++cr.called_free;
+        tally(cr.points, verdicts[j].free(), called_free);
+        tally(cr.occlusion, verdicts[j].free_occlusion_aware(), called_free);
+        if (called_free && !verdicts[j].free() && r.false_free_examples.size() < 20)
+          r.false_free_examples.push_back({i, static_cast<long>(j), cr.max_pyramids});
+      }
+      cr.pyramids.push_back(checker.stats().pyramids_built);
+    }
+  }
+  return r;
+}
+
+namespace {
+nlohmann::json to_json(const ConservativenessTally& t) {
+  return {{"truly_free", t.truly_free},
+          {"free_called_collision", t.free_called_collision},
+          {"collision_called_collision", t.collision_called_collision},
+          {"false_free", t.false_free},
+          {"share_of_free_called_collision", t.share_of_free_called_collision()},
+          {"share_of_called_collision_truly_free", t.share_of_called_collision_truly_free()}};
+}
+}  // namespace
+
+nlohmann::json to_json(const ConservativenessCheckResult& r) {
+  nlohmann::json j;
+  j["source"] = to_string(r.source);
+  j["scenes"] = r.scenes;
+  j["trajectories_per_scene"] = r.trajectories_per_scene;
+  nlohmann::json caps = nlohmann::json::array();
+  long false_free = 0, false_free_occ = 0;
+  for (const ConservativenessCapResult& c : r.caps) {
+    false_free += c.points.false_free;
+    false_free_occ += c.occlusion.false_free;
+    caps.push_back({{"max_pyramids", c.max_pyramids},
+                    {"trajectories", c.trajectories},
+                    {"called_free", c.called_free},
+                    {"pyramids_per_scene", to_json(sample_stats(c.pyramids))},
+                    {"points", to_json(c.points)},
+                    {"occlusion", to_json(c.occlusion)}});
+  }
+  j["caps"] = caps;
+  j["false_free_total"] = false_free;
+  j["false_free_occlusion_total"] = false_free_occ;
+  nlohmann::json ex = nlohmann::json::array();
+  for (const auto& e : r.false_free_examples) ex.push_back({{"scene", e[0]}, {"trajectory", e[1]}, {"max_pyramids", e[2]}});
+  j["false_free_examples"] = ex;
+  return j;
+}
+
+nlohmann::json to_json(const MonteCarloCheckConfig& c) {
+  const PinholeIntrinsics& K = c.intrinsics;
+  const CollisionCheckerConfig& cc = c.collision;
+  const CheckTrajectoryDistribution& d = c.trajectories;
+  return {
+      {"intrinsics",
+       {{"width", K.width}, {"height", K.height}, {"fx", K.fx}, {"fy", K.fy}, {"cx", K.cx}, {"cy", K.cy},
+        {"min_range", K.min_range}, {"max_range", K.max_range}}},
+      {"collision",
+       {{"planning_radius", cc.planning_radius},
+        {"min_check_distance", cc.min_check_distance},
+        {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free" : "occupied"},
+        {"pixel_buffer", cc.pixel_buffer},
+        {"fov_clearance", cc.fov_clearance},
+        {"max_steps", cc.max_steps}}},
+      {"trajectories",
+       {{"v_lateral", d.v_lateral}, {"v_forward_max", d.v_forward_max}, {"a_lateral_on_y_C", d.a_lateral},
+        {"fov_margin", d.fov_margin}, {"d_min", d.endpoints.d_min}, {"d_max", d.endpoints.d_max},
+        {"T_min", d.endpoints.T_min}, {"T_max", d.endpoints.T_max}}},
+      {"synthetic",
+       {{"obstacles", c.synthetic.obstacles}, {"width", c.synthetic.width}, {"depth_min", c.synthetic.depth_min},
+        {"depth_max", c.synthetic.depth_max}, {"vertical", c.synthetic.vertical}, {"background", "0 (no return)"}}},
+      {"forest",
+       {{"preset", c.forest.preset}, {"body_height", c.forest.body_height}, {"x_min", c.forest.x_min},
+        {"x_max", c.forest.x_max}, {"y_half", c.forest.y_half}, {"min_clearance", c.forest.min_clearance},
+        {"camera", "DepthCamera default mount, noise off"}}},
+      {"scenes", c.scenes},
+      {"seed", c.seed},
+      {"timing_trajectories", c.timing_trajectories},
+      {"timing_pyramid_time_s", c.timing_pyramid_time_s},
+      {"budgets_s", c.budgets_s},
+      {"input_limits",
+       {{"f_min", c.input_limits.f_min}, {"f_max", c.input_limits.f_max}, {"w_max", c.input_limits.w_max},
+        {"min_section_time", c.input_limits.min_section_time}}},
+      {"max_pyramids", c.max_pyramids},
+      {"conservativeness_trajectories", c.conservativeness_trajectories},
+      {"brute_force_spacing", c.brute_force_spacing},
+  };
+}
+
+nlohmann::json check_reference(const std::string& test) {
+  const char* what = "the original RAPPIDS code on this machine type, one core, its synthetic images at 640x480";
+  if (test == "timing")
+    return {{"source", what}, {"ns_per_check", 400.0}, {"pyramids_per_scene", 9.0}};
+  if (test == "budget")
+    return {{"source", what},
+            {"scenes", 2000},
+            {"budgets_s", {1.9e-3, 5.1e-3, 9.7e-3, 50e-3}},
+            {"candidates_mean", {1340.0, 7580.0, 22650.0, 193000.0}}};
+  if (test == "conservativeness")
+    return {{"source", what},
+            {"max_pyramids", {1, 5, 15}},
+            {"share_of_free_called_collision", {0.073, 0.053, 0.043}},
+            {"note",
+             "given as the share of free trajectories called in collision; the original Benchmarker computes "
+             "incorrect / (incorrect + correct in collision), our share_of_called_collision_truly_free"}};
+  throw std::invalid_argument("check_reference: unknown test '" + test + "' (timing, budget, conservativeness)");
+}
+
+}  // namespace rappids

@@ -1,0 +1,468 @@
+// parse_suite / load_suite: YAML -> Suite, every error located (file, line,
+// key path, value). The format is documented in suite.hpp.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <regex>
+#include <sstream>
+
+#include "bench/harness/suite.hpp"
+#include "bench/harness/yaml_reader.hpp"
+#include "scenes/forest_spec_json.hpp"
+
+namespace rappids {
+namespace {
+
+using Opt = std::optional<YamlValue>;
+
+// --- typed scalars with range rules ----------------------------------------
+
+using Rule = bool (*)(double);
+bool positive(double x) { return std::isfinite(x) && x > 0; }
+bool non_negative(double x) { return std::isfinite(x) && x >= 0; }
+bool probability(double x) { return x >= 0 && x <= 1; }
+bool finite(double x) { return std::isfinite(x); }
+bool positive_or_minus_one(double x) { return x == -1.0 || positive(x); }
+
+double number(const YamlValue& v, Rule ok, const char* rule) {
+  const double x = v.as_number();
+  if (!ok(x)) v.fail(rule);
+  return x;
+}
+
+std::int64_t integer(const YamlValue& v, std::int64_t lo, std::int64_t hi) {
+  const std::int64_t x = v.as_integer();
+  if (x < lo || x > hi) v.fail("must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return x;
+}
+
+// Reads an optional number into `out`; returns the value (to blame in cross-field checks).
+Opt read_number(const YamlMap& m, const char* key, double& out, Rule ok, const char* rule) {
+  Opt v = m.get(key);
+  if (v) out = number(*v, ok, rule);
+  return v;
+}
+
+std::string name_of(const YamlValue& v, const char* what) {
+  const std::string s = v.as_string();
+  if (!is_valid_suite_name(s))
+    v.fail(std::string("invalid ") + what + " name: use letters, digits and _ . + - (starting with a letter or digit)");
+  return s;
+}
+
+// An enum read through one of the project's from_string functions, which
+// throw std::invalid_argument listing the valid names.
+template <class F>
+auto parse_enum(const YamlValue& v, F&& from_string) {
+  const std::string s = v.as_string();
+  try {
+    return from_string(s);
+  } catch (const std::invalid_argument& e) {
+    v.fail(e.what());
+  }
+}
+
+NoReturnPolicy no_return_from_string(const std::string& s) {
+  if (s == "free-to-max-range") return NoReturnPolicy::kFreeToMaxRange;
+  if (s == "occupied-at-min-range") return NoReturnPolicy::kOccupiedAtMinRange;
+  throw std::invalid_argument("unknown no_return policy '" + s + "'; valid: free-to-max-range, occupied-at-min-range");
+}
+
+bool velocity_check_from_string(const std::string& s) {
+  if (s == "per-axis") return true;
+  if (s == "off") return false;
+  throw std::invalid_argument("unknown velocity_check '" + s + "'; valid: off, per-axis");
+}
+
+// The value to blame for a violated relation between two keys: the first of
+// them given in this section.
+const YamlValue& blame(const Opt& first, const Opt& second) { return first ? *first : *second; }
+
+// --- episode ----------------------------------------------------------------
+
+void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
+  const YamlMap m(section, {"width", "height", "fx", "fy", "cx", "cy", "min_range", "max_range", "noise",
+                            "sigma_disparity_px", "baseline_m", "dropout_probability"});
+  PinholeIntrinsics& K = cam.intrinsics;
+  const Opt width = m.get("width"), height = m.get("height");
+  // A new resolution alone keeps the field of view: fx, cx (fy, cy) scale with it.
+  if (width) {
+    const double scale = static_cast<double>(integer(*width, 1, 16384)) / K.width;
+    K.width = static_cast<int>(width->as_integer());
+    K.fx *= scale;
+    K.cx *= scale;
+  }
+  if (height) {
+    const double scale = static_cast<double>(integer(*height, 1, 16384)) / K.height;
+    K.height = static_cast<int>(height->as_integer());
+    K.fy *= scale;
+    K.cy *= scale;
+  }
+  read_number(m, "fx", K.fx, positive, "must be finite and > 0 [px]");
+  read_number(m, "fy", K.fy, positive, "must be finite and > 0 [px]");
+  const Opt cx = read_number(m, "cx", K.cx, finite, "must be finite [px]");
+  const Opt cy = read_number(m, "cy", K.cy, finite, "must be finite [px]");
+  if ((cx || width) && !(K.cx >= 0 && K.cx <= K.width)) blame(cx, width).fail("cx must be in [0, width]");
+  if ((cy || height) && !(K.cy >= 0 && K.cy <= K.height)) blame(cy, height).fail("cy must be in [0, height]");
+  const Opt min_range = read_number(
+      m, "min_range", K.min_range, [](double x) { return x >= 0.001 && x < 65.535; }, "must be in [0.001, 65.535) [m]");
+  const Opt max_range = read_number(
+      m, "max_range", K.max_range, [](double x) { return x > 0 && x <= 65.535; }, "must be in (0, 65.535] [m]");
+  if ((min_range || max_range) && !(K.max_range > K.min_range))
+    blame(max_range, min_range).fail("max_range must be > min_range");
+  if (const Opt v = m.get("noise")) cam.noise.kind = parse_enum(*v, DepthNoise::parse_kind);
+  read_number(m, "sigma_disparity_px", cam.noise.sigma_disparity_px, non_negative, "must be finite and >= 0 [px]");
+  read_number(m, "baseline_m", cam.noise.baseline_m, positive, "must be finite and > 0 [m]");
+  read_number(m, "dropout_probability", cam.noise.dropout_probability, probability, "must be in [0, 1]");
+}
+
+void parse_battery(const YamlValue& section, BatteryParams& b) {
+  const YamlMap m(section, {"capacity_Ah", "initial_soc", "internal_resistance_ohm", "auxiliary_power_W"});
+  read_number(m, "capacity_Ah", b.capacity_Ah, positive, "must be finite and > 0 [A h]");
+  read_number(
+      m, "initial_soc", b.initial_soc, [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
+  read_number(m, "internal_resistance_ohm", b.internal_resistance_ohm, non_negative, "must be finite and >= 0 [ohm]");
+  read_number(m, "auxiliary_power_W", b.auxiliary_power_W, non_negative, "must be finite and >= 0 [W]");
+}
+
+/// A goal distance and where it was given.
+struct GoalDistance {
+  double value = 0;
+  YamlValue where;
+};
+
+void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<GoalDistance>& goal) {
+  const YamlMap m(section, {"time_limit_s", "goal_distance", "camera_rate_hz", "control_rate_hz", "camera_latency_s",
+                            "physical_radius_m", "stop_planning_radius_m", "goal_tolerance_m", "goal_speed_mps",
+                            "min_tail_time_s", "bounds_margin_m", "record_frames", "camera", "battery"});
+  EpisodeSettings& s = c.settings;
+  read_number(m, "time_limit_s", s.time_limit_s, positive, "must be finite and > 0 [s]");
+  if (const Opt v = m.get("goal_distance")) goal = GoalDistance{number(*v, positive, "must be finite and > 0 [m]"), *v};
+  const Opt camera_rate = read_number(m, "camera_rate_hz", s.camera_rate_hz, positive, "must be finite and > 0 [Hz]");
+  const Opt control_rate = read_number(
+      m, "control_rate_hz", s.control_rate_hz, [](double x) { return x > 0 && x <= 1000; }, "must be in (0, 1000] [Hz]");
+  if ((camera_rate || control_rate) && !(s.camera_rate_hz <= s.control_rate_hz))
+    blame(camera_rate, control_rate).fail("camera_rate_hz must be <= control_rate_hz (" +
+                                          std::to_string(s.control_rate_hz) + ")");
+  if (control_rate) c.vehicle.control_dt_s = 1.0 / s.control_rate_hz;
+  read_number(
+      m, "camera_latency_s", s.camera_latency_s, [](double x) { return x >= 0 && x < 1; }, "must be in [0, 1) [s]");
+  read_number(m, "physical_radius_m", s.physical_radius_m, positive, "must be finite and > 0 [m]");
+  read_number(m, "stop_planning_radius_m", s.stop_planning_radius_m, non_negative, "must be finite and >= 0 [m]");
+  read_number(m, "goal_tolerance_m", s.goal_tolerance_m, positive, "must be finite and > 0 [m]");
+  read_number(m, "goal_speed_mps", s.goal_speed_mps, positive, "must be finite and > 0 [m/s]");
+  read_number(m, "min_tail_time_s", s.min_tail_time_s, non_negative, "must be finite and >= 0 [s]");
+  read_number(m, "bounds_margin_m", s.bounds_margin_m, positive, "must be finite and > 0 [m]");
+  if (const Opt v = m.get("record_frames")) s.record_frames = v->as_bool();
+  if (const Opt v = m.get("camera")) parse_camera(*v, c.camera);
+  if (const Opt v = m.get("battery")) parse_battery(*v, c.vehicle.battery);
+}
+
+// --- planner ----------------------------------------------------------------
+
+void parse_planner(const YamlValue& section, PlannerConfig& p) {
+  const YamlMap m(section, {"candidates", "max_time_s", "planning_radius", "min_check_distance", "no_return",
+                            "max_pyramids", "pixel_buffer", "fov_clearance", "f_min", "f_max", "w_max",
+                            "min_section_time"});
+  const Opt candidates = m.get("candidates");
+  if (candidates) {
+    const std::int64_t n = integer(*candidates, -1, 100'000'000);
+    if (n == 0) candidates->fail("must be >= 1 (or -1: no candidate limit, with max_time_s)");
+    p.budget.max_candidates = static_cast<int>(n);
+  }
+  const Opt max_time =
+      read_number(m, "max_time_s", p.budget.max_time_s, positive_or_minus_one, "must be finite and > 0, or -1 (off)");
+  if ((candidates || max_time) && p.budget.max_candidates == -1 && p.budget.max_time_s == -1.0)
+    blame(candidates, max_time).fail("candidates and max_time_s may not both be -1 (no budget)");
+  CollisionCheckerConfig& cc = p.collision;
+  read_number(m, "planning_radius", cc.planning_radius, positive, "must be finite and > 0 [m]");
+  read_number(m, "min_check_distance", cc.min_check_distance, positive, "must be finite and > 0 [m]");
+  if (const Opt v = m.get("no_return")) cc.no_return = parse_enum(*v, no_return_from_string);
+  if (const Opt v = m.get("max_pyramids")) {
+    const std::int64_t n = integer(*v, -1, 1'000'000);
+    if (n == 0) v->fail("must be >= 1 (or -1: no limit)");
+    cc.max_pyramids = static_cast<int>(n);
+  }
+  read_number(
+      m, "pixel_buffer", cc.pixel_buffer, [](double x) { return x >= 0 && x < 1e4; }, "must be in [0, 1e4) [px]");
+  read_number(m, "fov_clearance", cc.fov_clearance, non_negative, "must be finite and >= 0 [m]");
+  InputLimits& lim = p.input_limits;
+  const Opt f_min = read_number(m, "f_min", lim.f_min, non_negative, "must be finite and >= 0 [m/s^2]");
+  const Opt f_max = read_number(m, "f_max", lim.f_max, positive, "must be finite and > 0 [m/s^2]");
+  if ((f_min || f_max) && !(lim.f_min < lim.f_max)) blame(f_max, f_min).fail("f_max must be > f_min");
+  read_number(m, "w_max", lim.w_max, positive, "must be finite and > 0 [rad/s]");
+  read_number(m, "min_section_time", lim.min_section_time, positive, "must be finite and > 0 [s]");
+}
+
+// --- variants ---------------------------------------------------------------
+
+bool contains(const std::vector<std::string>& v, const std::string& s) {
+  return std::find(v.begin(), v.end(), s) != v.end();
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const std::string& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out;
+}
+
+StrategyParams parse_params(const YamlValue& section) {
+  const YamlMap m(section);
+  StrategyParams p;
+  for (const std::string& k : m.keys()) p.set(k, number(*m.get(k), finite, "must be a finite number"));
+  return p;
+}
+
+// One strategy (sampler or utility): name, params, checked by making it.
+template <class Make>
+void parse_strategy(const YamlMap& m, const char* name_key, const char* params_key,
+                    const std::vector<std::string>& registered, const char* what, std::string& name,
+                    StrategyParams& params, Make&& make) {
+  const Opt name_v = m.get(name_key), params_v = m.get(params_key);
+  if (name_v) {
+    const std::string n = name_v->as_string();
+    if (!contains(registered, n))
+      name_v->fail(std::string("unknown ") + what + "; registered " + what + "s: " + joined(registered));
+    if (n != name) params = {};  // a different strategy starts from its own defaults
+    name = n;
+  }
+  if (params_v) params = parse_params(*params_v);
+  if (!name_v && !params_v) return;
+  try {
+    make(name, params);
+  } catch (const std::invalid_argument& e) {
+    (params_v ? *params_v : *name_v).fail(e.what());
+  }
+}
+
+VariantSpec parse_variant(const YamlValue& v, const StrategyRegistry& registry) {
+  if (v.kind() == YamlKind::kString) {
+    const std::string name = v.as_string();
+    try {
+      return predefined_variant(name);
+    } catch (const std::invalid_argument& e) {
+      v.fail(e.what());
+    }
+  }
+  if (v.kind() != YamlKind::kMap)
+    v.fail(std::string("must be a predefined variant name or a variant definition (a mapping), not ") +
+           describe(v.kind()));
+  const YamlMap m(v, {"name", "base", "sampler", "sampler_params", "utility", "utility_params", "acceleration", "yaw",
+                      "velocity_check", "v_max", "thrust_adaptation"});
+  const YamlValue name_v = m.require("name");
+  const std::string name = name_of(name_v, "variant");
+  VariantSpec spec = paper_variant();
+  if (const Opt b = m.get("base")) {
+    const std::string base_name = b->as_string();
+    try {
+      spec = predefined_variant(base_name);
+    } catch (const std::invalid_argument& e) {
+      b->fail(e.what());
+    }
+  }
+  bool predefined = false;
+  for (const VariantSpec& p : predefined_variants()) predefined = predefined || p.name == name;
+  if (predefined)
+    name_v.fail("is a predefined variant; list it by name, or give the definition another name");
+  spec.name = name;
+  const StrategyRegistry::Names names = registry.names();
+  parse_strategy(m, "sampler", "sampler_params", names.samplers, "sampler", spec.sampler, spec.sampler_params,
+                 [&](const std::string& n, const StrategyParams& p) { registry.make_sampler(n, p); });
+  parse_strategy(m, "utility", "utility_params", names.utilities, "utility", spec.utility, spec.utility_params,
+                 [&](const std::string& n, const StrategyParams& p) { registry.make_utility(n, p); });
+  if (const Opt a = m.get("acceleration")) spec.acceleration = parse_enum(*a, acceleration_source_from_string);
+  if (const Opt a = m.get("yaw")) spec.yaw = parse_enum(*a, yaw_mode_from_string);
+  if (const Opt a = m.get("velocity_check")) spec.velocity_check = parse_enum(*a, velocity_check_from_string);
+  read_number(m, "v_max", spec.v_max_mps, positive, "must be finite and > 0 [m/s]");
+  if (const Opt a = m.get("thrust_adaptation"))
+    spec.adaptation = parse_enum(*a, thrust_adaptation_mode_from_string);
+  return spec;
+}
+
+// --- scene sets -------------------------------------------------------------
+
+/// Parsed but not yet validated as a whole.
+struct ParsedSceneSet {
+  SuiteSceneSet set;
+  YamlValue where;
+  Opt episode, planner;  // the set's own sections
+};
+
+// "ForestSpec.<field> ..." or "ForestSpec: unknown field '<field>'" -> field.
+std::string forest_field_of(const std::string& message) {
+  std::smatch m;
+  static const std::regex kField("ForestSpec\\.([A-Za-z_]+)");
+  static const std::regex kUnknown("unknown field '([^']*)'");
+  if (std::regex_search(message, m, kField) || std::regex_search(message, m, kUnknown)) return m[1];
+  return "";
+}
+
+ParsedSceneSet parse_scene_set(const YamlValue& v, const EpisodeConfig& suite_base,
+                               const std::optional<GoalDistance>& suite_goal) {
+  const YamlMap m(v, {"name", "family", "density", "spec", "seeds", "first_seed", "episodes_per_scene", "episode",
+                      "planner"});
+  ParsedSceneSet out{SuiteSceneSet{}, v, m.get("episode"), m.get("planner")};
+  SuiteSceneSet& s = out.set;
+  s.name = name_of(m.require("name"), "scene set");
+  ForestSpec preset = ForestSpec::preset("medium");
+  if (const Opt f = m.get("family")) {
+    s.family = f->as_string();
+    try {
+      preset = ForestSpec::preset(s.family);
+    } catch (const std::invalid_argument& e) {
+      f->fail(e.what());
+    }
+  }
+  s.seeds = static_cast<std::uint64_t>(integer(m.require("seeds"), 1, 10'000'000));
+  if (const Opt f = m.get("first_seed"))
+    s.first_seed = static_cast<std::uint64_t>(integer(*f, 0, std::numeric_limits<std::int64_t>::max() - 10'000'000));
+  if (const Opt f = m.get("episodes_per_scene"))
+    s.episodes_per_scene = static_cast<std::uint64_t>(integer(*f, 1, 1'000'000));
+
+  s.base = suite_base;
+  std::optional<GoalDistance> set_goal;
+  if (out.episode) parse_episode(*out.episode, s.base, set_goal);
+  if (out.planner) parse_planner(*out.planner, s.base.planner);
+
+  // The spec: preset <- goal_distance <- density <- spec, each value remembered for errors.
+  nlohmann::json overrides = nlohmann::json::object();
+  std::map<std::string, YamlValue> origin;
+  const std::optional<GoalDistance>& goal = set_goal ? set_goal : suite_goal;
+  if (goal) {
+    overrides["goal_distance"] = goal->value;
+    origin.emplace("goal_distance", goal->where);
+  }
+  const Opt density = m.get("density");
+  if (density) {
+    overrides["density"] = number(*density, non_negative, "must be finite and >= 0 [trees/m^2]");
+    origin.emplace("density", *density);
+  }
+  if (const Opt spec = m.get("spec")) {
+    const YamlMap sm(*spec);
+    for (const std::string& k : sm.keys()) {
+      const YamlValue kv = *sm.get(k);
+      if (k == "density" && density) kv.fail("density is given twice (also " + density->path() + ")");
+      if (k == "goal_distance" && set_goal)
+        kv.fail("goal_distance is given twice (also " + set_goal->where.path() + ")");
+      overrides[k] = kv.to_json();
+      origin.insert_or_assign(k, kv);
+    }
+  }
+  try {
+    s.spec = forest_spec_from_json(overrides, preset);
+  } catch (const std::invalid_argument& e) {
+    const auto it = origin.find(forest_field_of(e.what()));
+    if (it != origin.end()) it->second.fail(e.what());
+    v.fail(std::string("invalid forest spec: ") + e.what());
+  }
+  return out;
+}
+
+// --- the whole suite --------------------------------------------------------
+
+// Runs f; a std::invalid_argument becomes a SuiteError at `where`.
+template <class F>
+void located(const YamlValue& where, const std::string& context, F&& f) {
+  try {
+    f();
+  } catch (const SuiteError&) {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    where.fail(context + e.what());
+  }
+}
+
+}  // namespace
+
+Suite parse_suite(const std::string& yaml_text, const std::string& source_name, const StrategyRegistry& registry) {
+  const YamlValue root = parse_yaml_document(yaml_text, source_name);
+  const YamlMap top(root, {"suite", "description", "seed", "scene_sets", "variants", "episode", "planner"});
+  Suite suite;
+  suite.source = source_name;
+  suite.name = name_of(top.require("suite"), "suite");
+  if (const Opt d = top.get("description")) suite.description = d->as_string();
+  if (const Opt s = top.get("seed"))
+    suite.seed = static_cast<std::uint64_t>(integer(*s, 0, std::numeric_limits<std::int64_t>::max()));
+
+  EpisodeConfig base;
+  std::optional<GoalDistance> goal;
+  const Opt episode = top.get("episode"), planner = top.get("planner");
+  if (episode) parse_episode(*episode, base, goal);
+  if (planner) parse_planner(*planner, base.planner);
+
+  const YamlValue sets_v = top.require("scene_sets");
+  const std::vector<YamlValue> set_items = sets_v.elements();
+  if (set_items.empty()) sets_v.fail("must list at least one scene set");
+  std::vector<ParsedSceneSet> sets;
+  for (const YamlValue& item : set_items) {
+    ParsedSceneSet p = parse_scene_set(item, base, goal);
+    for (const ParsedSceneSet& q : sets)
+      if (q.set.name == p.set.name)
+        YamlMap(item).get("name")->fail("duplicate scene set name (also " + q.where.path() + ")");
+    sets.push_back(std::move(p));
+  }
+
+  const YamlValue variants_v = top.require("variants");
+  const std::vector<YamlValue> variant_items = variants_v.elements();
+  if (variant_items.empty()) variants_v.fail("must list at least one variant");
+  for (std::size_t i = 0; i < variant_items.size(); ++i) {
+    VariantSpec v = parse_variant(variant_items[i], registry);
+    for (std::size_t j = 0; j < suite.variants.size(); ++j)
+      if (suite.variants[j].name == v.name) {
+        const YamlValue& item = variant_items[i];
+        (item.kind() == YamlKind::kMap ? *YamlMap(item).get("name") : item)
+            .fail("duplicate variant name (also " + variant_items[j].path() + ")");
+      }
+    located(variant_items[i], "invalid variant: ", [&] { v.validate(registry); });
+    suite.variants.push_back(std::move(v));
+  }
+
+  // The resolved configurations: each set's base, then every variant on it.
+  for (const ParsedSceneSet& p : sets) {
+    const YamlValue& planner_at = p.planner ? *p.planner : planner ? *planner : p.where;
+    const YamlValue& episode_at = p.episode ? *p.episode : episode ? *episode : p.where;
+    const std::string in_set = "in scene set '" + p.set.name + "': ";
+    located(planner_at, in_set, [&] { p.set.base.planner.validate(); });
+    located(episode_at, in_set, [&] {
+      p.set.base.vehicle.validate();
+      p.set.base.yaw.validate();
+      p.set.base.camera.validate();
+      p.set.base.settings.validate();
+      p.set.base.validate();
+    });
+    for (std::size_t i = 0; i < suite.variants.size(); ++i)
+      located(variant_items[i], "on scene set '" + p.set.name + "': ",
+              [&] { suite.variants[i].apply(p.set.base).validate(); });
+    suite.scene_sets.push_back(p.set);
+  }
+  if (suite.episode_count() > kMaxSuiteEpisodes)
+    throw SuiteError(source_name, 0, 0, "scene_sets", "",
+                     "the suite has " + std::to_string(suite.episode_count()) + " episodes, more than the limit " +
+                         std::to_string(kMaxSuiteEpisodes));
+  try {
+    suite.validate(registry);  // a final guard; the located checks above should have caught everything
+  } catch (const std::invalid_argument& e) {
+    throw SuiteError(source_name, 0, 0, "", "", e.what());
+  }
+  return suite;
+}
+
+Suite parse_suite(const std::string& yaml_text, const std::string& source_name) {
+  return parse_suite(yaml_text, source_name, make_builtin_strategy_registry());
+}
+
+Suite load_suite(const std::string& path, const StrategyRegistry& registry) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw SuiteError(path, 0, 0, "", "", "cannot read the suite file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw SuiteError(path, 0, 0, "", "", "error while reading the suite file");
+  return parse_suite(text.str(), path, registry);
+}
+
+Suite load_suite(const std::string& path) { return load_suite(path, make_builtin_strategy_registry()); }
+
+}  // namespace rappids

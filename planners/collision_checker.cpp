@@ -1,0 +1,181 @@
+#include "planners/collision_checker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "planners/depth_monotonic.hpp"
+
+namespace rappids {
+
+namespace {
+[[noreturn]] void bad(const char* field, double value) {
+  throw std::invalid_argument(std::string("CollisionCheckerConfig.") + field +
+                              " is invalid: " + std::to_string(value));
+}
+}  // namespace
+
+void CollisionCheckerConfig::validate() const {
+  if (!(planning_radius > 0.0 && std::isfinite(planning_radius))) bad("planning_radius", planning_radius);
+  if (!(min_check_distance > 0.0 && std::isfinite(min_check_distance)))
+    bad("min_check_distance", min_check_distance);
+  if (no_return != NoReturnPolicy::kFreeToMaxRange && no_return != NoReturnPolicy::kOccupiedAtMinRange)
+    bad("no_return", static_cast<double>(no_return));
+  if (!(max_pyramids == -1 || max_pyramids > 0)) bad("max_pyramids", max_pyramids);
+  if (!(pyramid_time_budget_s == -1.0 || pyramid_time_budget_s > 0.0))
+    bad("pyramid_time_budget_s", pyramid_time_budget_s);
+  if (!(pixel_buffer >= 0.0 && pixel_buffer < 1e4)) bad("pixel_buffer", pixel_buffer);
+  if (!(fov_clearance >= 0.0 && std::isfinite(fov_clearance))) bad("fov_clearance", fov_clearance);
+  if (!(max_steps > 0)) bad("max_steps", max_steps);
+}
+
+InflationParams CollisionCheckerConfig::inflation_params() const {
+  InflationParams p;
+  p.radius = planning_radius;
+  p.min_check_distance = min_check_distance;
+  p.pixel_buffer = pixel_buffer;
+  p.fov_clearance = fov_clearance;
+  p.no_return = no_return;
+  return p;
+}
+
+PyramidCollisionChecker::PyramidCollisionChecker(const CollisionCheckerConfig& config)
+    : cfg_(config), inflater_((config.validate(), config.inflation_params())) {
+  pyramids_.reserve(kMaxStored);
+}
+
+void PyramidCollisionChecker::reset(const DepthImage& depth, const PinholeIntrinsics& K) {
+  inflater_.reset(depth, K);
+  K_ = K;
+  pyramids_.clear();
+  cw_ = (K.width + kCell - 1) / kCell;
+  ch_ = (K.height + kCell - 1) / kCell;
+  cell_count_.assign(static_cast<std::size_t>(cw_) * ch_, 0);
+  cell_items_.resize(static_cast<std::size_t>(cw_) * ch_ * kCellCap);
+  stats_ = Stats{};
+  ready_ = true;
+  inflation_enabled_ = true;
+}
+
+void PyramidCollisionChecker::index_pyramid(int idx) {
+  const Pyramid& p = pyramids_[idx];
+  const double buf = cfg_.pixel_buffer;
+  // Cells that can hold a point strictly inside the buffered rectangle.
+  const int cx0 = std::max(0, static_cast<int>(std::floor((p.left + buf) / kCell)));
+  const int cx1 = std::min(cw_ - 1, static_cast<int>(std::floor((p.right - buf) / kCell)));
+  const int cy0 = std::max(0, static_cast<int>(std::floor((p.top + buf) / kCell)));
+  const int cy1 = std::min(ch_ - 1, static_cast<int>(std::floor((p.bottom - buf) / kCell)));
+  for (int cy = cy0; cy <= cy1; ++cy) {
+    for (int cx = cx0; cx <= cx1; ++cx) {
+      const std::size_t cell = static_cast<std::size_t>(cy) * cw_ + cx;
+      std::uint16_t* items = &cell_items_[cell * kCellCap];
+      int n = cell_count_[cell];
+      // Keep each cell's list ordered by volume, largest first; when full,
+      // the smallest is dropped (it stays usable through other cells).
+      if (n == kCellCap) {
+        if (pyramids_[items[n - 1]].volume >= p.volume) continue;
+        --n;
+      }
+      int i = n;
+      while (i > 0 && pyramids_[items[i - 1]].volume < p.volume) {
+        items[i] = items[i - 1];
+        --i;
+      }
+      items[i] = static_cast<std::uint16_t>(idx);
+      cell_count_[cell] = static_cast<std::uint8_t>(n + 1);
+    }
+  }
+}
+
+const Pyramid* PyramidCollisionChecker::find_pyramid(const Eigen::Vector3d& p_C,
+                                                     const Pyramid* exclude) const {
+  const double z = p_C.z();
+  if (!(z > 0.0)) return nullptr;
+  const double u = K_.fx * p_C.x() / z + K_.cx, v = K_.fy * p_C.y() / z + K_.cy;
+  if (!(u >= 0.0 && u < K_.width && v >= 0.0 && v < K_.height)) return nullptr;
+  const std::size_t cell =
+      static_cast<std::size_t>(static_cast<int>(v) / kCell) * cw_ + static_cast<int>(u) / kCell;
+  const std::uint16_t* items = &cell_items_[cell * kCellCap];
+  const int n = cell_count_[cell];
+  for (int i = 0; i < n; ++i) {
+    const Pyramid& p = pyramids_[items[i]];
+    if (&p != exclude && p.contains_pixel(u, v, z, cfg_.pixel_buffer)) return &p;
+  }
+  return nullptr;
+}
+
+const Pyramid* PyramidCollisionChecker::find_or_inflate(const Eigen::Vector3d& p_C,
+                                                        const Pyramid* exclude) {
+  if (const Pyramid* p = find_pyramid(p_C, exclude)) return p;
+  if (!inflation_enabled_) return nullptr;
+  if (cfg_.max_pyramids > 0 && stats_.pyramids_built >= cfg_.max_pyramids) return nullptr;
+  if (cfg_.pyramid_time_budget_s > 0.0 && stats_.inflation_time_s >= cfg_.pyramid_time_budget_s)
+    return nullptr;
+  const auto t0 = std::chrono::steady_clock::now();
+  Pyramid made;
+  const bool ok = inflater_.inflate(p_C, made);
+  stats_.inflation_time_s +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!ok) {
+    ++stats_.inflation_failures;
+    return nullptr;
+  }
+  ++stats_.pyramids_built;
+  if (static_cast<int>(pyramids_.size()) < kMaxStored) {
+    pyramids_.push_back(made);
+    index_pyramid(static_cast<int>(pyramids_.size()) - 1);
+    return &pyramids_.back();
+  }
+  scratch_ = made;
+  return &scratch_;
+}
+
+// Each depth-monotonic section is walked from its deepest end: the deepest
+// remaining point selects (or makes) a pyramid whose base is deeper, so the
+// whole remaining section satisfies the base plane; the lateral faces are
+// then certified from that end (Bernstein form of n . s(t) / t, see
+// certified_inside_prefix), which yields a lower bound of the first exit
+// time, robust to tangent and clustered roots where a closed-form quartic
+// root could be lost. The part beyond the exit is checked the same way
+// against another pyramid (not the one just left).
+bool PyramidCollisionChecker::is_collision_free(const Trajectory& traj_C) {
+  if (!ready_) throw std::logic_error("PyramidCollisionChecker::is_collision_free before reset");
+  if (traj_C.coeffs(0)[0] != 0.0 || traj_C.coeffs(1)[0] != 0.0 || traj_C.coeffs(2)[0] != 0.0)
+    throw std::invalid_argument("PyramidCollisionChecker: trajectory must start at the camera origin");
+  ++stats_.checks;
+  std::array<double, 6> breaks;
+  const int nb = depth_monotonic_breaks(traj_C, breaks);
+  const auto& cz = traj_C.coeffs(2);
+  auto z_at = [&cz](double t) {
+    return t * (cz[1] + t * (cz[2] + t * (cz[3] + t * (cz[4] + t * cz[5]))));
+  };
+  const double m = cfg_.min_check_distance;
+  int steps = 0;
+  // Latest section first: that is where trajectories usually meet obstacles.
+  for (int i = nb - 2; i >= 0; --i) {
+    const double ta = breaks[i], tb = breaks[i + 1];
+    const double za = z_at(ta), zb = z_at(tb);
+    if (za < m && zb < m) continue;
+    SectionCurve curve = zb >= za ? SectionCurve::make(traj_C, tb, ta) : SectionCurve::make(traj_C, ta, tb);
+    const Pyramid* last = nullptr;  // the pyramid the remainder just left
+    while (true) {
+      // Deepest remaining point: s = t q(t) at lambda = 0.
+      const double t = curve.t_from;
+      const Eigen::Vector3d deep(t * curve.b[0][0], t * curve.b[1][0], t * curve.b[2][0]);
+      if (deep.z() < m) break;  // the rest is shallower: not checked
+      if (++steps > cfg_.max_steps) return false;
+      const Pyramid* p = find_or_inflate(deep, last);
+      if (p == nullptr) return false;
+      const double lambda = certified_inside_prefix(curve, p->normals);
+      if (lambda >= 1.0) break;
+      if (!(lambda > 0.0)) return false;
+      curve.keep_after(lambda);
+      last = p;
+    }
+  }
+  return true;
+}
+
+}  // namespace rappids

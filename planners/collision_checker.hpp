@@ -1,0 +1,106 @@
+#pragma once
+// The pyramid collision checker (Bucki, Lee, Mueller, RA-L 2020), in the
+// camera frame C; trajectories start at the camera origin.
+//
+// A trajectory is called collision free only if every part of it with depth
+// z >= min_check_distance lies inside pyramids of free space: then it stays
+// in the field of view there and at least planning_radius away from every
+// observed depth point and from the space those points occlude. Parts closer
+// than min_check_distance (in z-depth) are not checked. The check is
+// conservative: it may call a free trajectory in collision, never the reverse.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "planners/pyramid.hpp"
+#include "planners/trajectory.hpp"
+#include "scenes/camera_model.hpp"
+
+namespace rappids {
+
+struct CollisionCheckerConfig {
+  double planning_radius = 0.6;     ///< [m] vehicle radius used for planning (the paper: 0.6)
+  double min_check_distance = 1.0;  ///< [m] z-depth below which the trajectory is not checked
+  /// How pixels without return (value 0) count. Default: sky (free), as the
+  /// original RAPPIDS code, which ignores them.
+  NoReturnPolicy no_return = NoReturnPolicy::kFreeToMaxRange;
+  int max_pyramids = -1;              ///< pyramids per frame; -1: no limit
+  /// Wall time per frame for making pyramids [s]; -1: no limit. Setting it
+  /// makes results depend on timing (not deterministic).
+  double pyramid_time_budget_s = -1.0;
+  /// A point must lie this far inside a pyramid's pixel rectangle to use the
+  /// pyramid [px] (the original: 2); this also keeps a trajectory that left
+  /// a pyramid from looking it up again.
+  double pixel_buffer = 2.0;
+  /// Lateral clearance kept from the border of the field of view at
+  /// min_check_distance [m]: pyramids stay ceil(f * fov_clearance /
+  /// min_check_distance) pixels inside the image. 0: pyramids may reach the
+  /// image border (the trajectory stays inside the FOV). The original used
+  /// its physical vehicle radius here.
+  double fov_clearance = 0.0;
+  /// Pyramids one trajectory may step through before it is called in
+  /// collision (guards against endless zig-zags along pyramid faces).
+  int max_steps = 64;
+
+  /// Throws std::invalid_argument naming the first bad field.
+  void validate() const;
+  InflationParams inflation_params() const;
+};
+
+class PyramidCollisionChecker {
+ public:
+  struct Stats {
+    int pyramids_built = 0;        ///< pyramids made this frame
+    int inflation_failures = 0;    ///< inflations that found no pyramid
+    double inflation_time_s = 0;   ///< wall time spent inflating this frame
+    long checks = 0;               ///< trajectories checked this frame
+  };
+
+  explicit PyramidCollisionChecker(const CollisionCheckerConfig& config = {});
+
+  const CollisionCheckerConfig& config() const { return cfg_; }
+
+  /// New frame: forgets all pyramids. `depth` must outlive the checks.
+  void reset(const DepthImage& depth, const PinholeIntrinsics& K);
+
+  /// Requires traj_C to start at the origin (throws std::invalid_argument
+  /// otherwise). Allocates nothing.
+  bool is_collision_free(const Trajectory& traj_C);
+
+  /// An existing pyramid other than `exclude` containing p_C (pixel_buffer
+  /// inside, base deeper), largest first, or nullptr.
+  const Pyramid* find_pyramid(const Eigen::Vector3d& p_C, const Pyramid* exclude = nullptr) const;
+  /// find_pyramid, else inflates (and stores) a new one if the caps allow;
+  /// nullptr if there is none.
+  const Pyramid* find_or_inflate(const Eigen::Vector3d& p_C, const Pyramid* exclude = nullptr);
+
+  /// When disabled, no new pyramids are made (as if the cap were reached);
+  /// for measuring checks against a frame's existing pyramids. reset()
+  /// enables it again.
+  void set_inflation_enabled(bool enabled) { inflation_enabled_ = enabled; }
+
+  const std::vector<Pyramid>& pyramids() const { return pyramids_; }
+  const Stats& stats() const { return stats_; }
+
+ private:
+  static constexpr int kCell = 16;     // index cell size [px]
+  static constexpr int kCellCap = 16;  // pyramids listed per cell
+  static constexpr int kMaxStored = 4096;
+  void index_pyramid(int idx);
+
+  CollisionCheckerConfig cfg_;
+  PyramidInflater inflater_;
+  PinholeIntrinsics K_;
+  bool ready_ = false;
+  bool inflation_enabled_ = true;
+  std::vector<Pyramid> pyramids_;
+  Pyramid scratch_;                    // a pyramid that did not fit the store
+  int cw_ = 0, ch_ = 0;                // index cells
+  std::vector<std::uint8_t> cell_count_;
+  std::vector<std::uint16_t> cell_items_;
+  Stats stats_;
+};
+
+}  // namespace rappids

@@ -1,0 +1,160 @@
+#include "planners/planner.hpp"
+
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace rappids {
+
+const char* to_string(CandidateStatus s) {
+  switch (s) {
+    case CandidateStatus::kHigherCost: return "higher_cost";
+    case CandidateStatus::kInputInfeasible: return "input_infeasible";
+    case CandidateStatus::kVelocityInadmissible: return "velocity_inadmissible";
+    case CandidateStatus::kInCollision: return "in_collision";
+    case CandidateStatus::kCollisionFree: return "collision_free";
+  }
+  return "unknown";
+}
+
+void PlannerBudget::validate() const {
+  if (!(max_candidates == -1 || max_candidates > 0))
+    throw std::invalid_argument("PlannerBudget.max_candidates is invalid: " + std::to_string(max_candidates));
+  if (!(max_time_s == -1.0 || (max_time_s > 0.0 && std::isfinite(max_time_s))))
+    throw std::invalid_argument("PlannerBudget.max_time_s is invalid: " + std::to_string(max_time_s));
+  if (max_candidates == -1 && max_time_s == -1.0)
+    throw std::invalid_argument("PlannerBudget: max_candidates and max_time_s are both unlimited (-1)");
+}
+
+void PlannerConfig::validate() const {
+  if (sampler.empty()) throw std::invalid_argument("PlannerConfig.sampler is empty");
+  if (utility.empty()) throw std::invalid_argument("PlannerConfig.utility is empty");
+  input_limits.validate();
+  velocity_limit.validate();
+  collision.validate();
+  budget.validate();
+}
+
+Planner::Planner(const PlannerConfig& config) : Planner(config, make_builtin_strategy_registry()) {}
+
+Planner::Planner(const PlannerConfig& config, const StrategyRegistry& registry)
+    : cfg_((config.validate(), config)),
+      sampler_(registry.make_sampler(config.sampler, config.sampler_params)),
+      utility_(registry.make_utility(config.utility, config.utility_params)),
+      checker_(config.collision) {}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+inline double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+}  // namespace
+
+PlanResult Planner::plan(const PlannerInput& in) {
+  if (in.depth == nullptr) throw std::invalid_argument("PlannerInput.depth is null");
+  const Clock::time_point start = Clock::now();
+  const bool timed = cfg_.budget.max_time_s > 0.0;
+  const Clock::time_point deadline =
+      timed ? start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(cfg_.budget.max_time_s))
+            : Clock::time_point::max();
+  const bool measure = cfg_.measure_stage_times;
+
+  checker_.reset(*in.depth, in.intrinsics);
+  SamplerContext sctx;
+  sctx.depth = in.depth;
+  sctx.intrinsics = &in.intrinsics;
+  sctx.v0_C = in.v0_C;
+  sctx.a0_C = in.a0_C;
+  sctx.goal_C = in.goal_C;
+  sampler_->begin_frame(sctx);
+  UtilityContext uctx;
+  uctx.goal_C = in.goal_C;
+  utility_->begin_frame(uctx);
+  const bool needs_traj = utility_->needs_trajectory();
+
+  PlanResult res;
+  Rng rng(in.seed);
+  double best = in.utility_to_beat ? *in.utility_to_beat : -std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d p0 = Eigen::Vector3d::Zero();
+  const int cap = cfg_.budget.max_candidates > 0 ? cfg_.budget.max_candidates : INT_MAX;
+  int evaluated = 0;
+  bool out_of_time = false;
+  auto count = [&res](CandidateStatus s) { ++res.status_counts[static_cast<int>(s)]; };
+
+  while (evaluated < cap && !out_of_time) {
+    if (timed && Clock::now() >= deadline) break;
+    const int n = std::min(kBatch, cap - evaluated);
+    Clock::time_point t0 = measure ? Clock::now() : Clock::time_point{};
+    for (int i = 0; i < n; ++i) cand_[i] = sampler_->sample(sctx, rng);
+    Clock::time_point t1 = measure ? Clock::now() : Clock::time_point{};
+    if (needs_traj) {
+      for (int i = 0; i < n; ++i) {
+        traj_[i] = Trajectory(p0, in.v0_C, in.a0_C, cand_[i].pT_C, cand_[i].T);
+        util_[i] = utility_->evaluate(cand_[i], &traj_[i]);
+      }
+    } else {
+      for (int i = 0; i < n; ++i) util_[i] = utility_->evaluate(cand_[i], nullptr);
+    }
+    Clock::time_point t2 = measure ? Clock::now() : Clock::time_point{};
+    if (measure) {
+      res.times.sampling_s += seconds(t0, t1);
+      res.times.cost_s += seconds(t1, t2);
+    }
+    for (int i = 0; i < n; ++i) {
+      // 1. cost
+      if (!(util_[i] > best)) {
+        count(CandidateStatus::kHigherCost);
+        ++evaluated;
+        continue;
+      }
+      const Clock::time_point a = (measure || timed) ? Clock::now() : Clock::time_point{};
+      if (timed && a >= deadline) {
+        out_of_time = true;
+        break;
+      }
+      ++evaluated;
+      // 2. input feasibility (in C, with gravity in C)
+      if (!needs_traj) traj_[i] = Trajectory(p0, in.v0_C, in.a0_C, cand_[i].pT_C, cand_[i].T);
+      const Trajectory& traj = traj_[i];
+      const bool feasible =
+          check_input_feasibility(traj, in.gravity_C, cfg_.input_limits) == InputFeasibility::kFeasible;
+      const Clock::time_point b = measure ? Clock::now() : Clock::time_point{};
+      if (measure) res.times.feasibility_s += seconds(a, b);
+      if (!feasible) {
+        count(CandidateStatus::kInputInfeasible);
+        continue;
+      }
+      // 3. velocity admissibility, per axis of the world frame
+      const bool admissible =
+          !cfg_.velocity_limit.enabled ||
+          velocity_admissible(traj.transformed(in.R_WC, Eigen::Vector3d::Zero()), cfg_.velocity_limit);
+      const Clock::time_point c = measure ? Clock::now() : Clock::time_point{};
+      if (measure) res.times.velocity_s += seconds(b, c);
+      if (!admissible) {
+        count(CandidateStatus::kVelocityInadmissible);
+        continue;
+      }
+      // 4. collision
+      const bool free = checker_.is_collision_free(traj);
+      if (measure) res.times.collision_s += seconds(c, Clock::now());
+      if (!free) {
+        count(CandidateStatus::kInCollision);
+        continue;
+      }
+      count(CandidateStatus::kCollisionFree);
+      best = util_[i];
+      res.found = true;
+      res.trajectory = traj;
+      res.utility = util_[i];
+    }
+  }
+  res.candidates = evaluated;
+  res.pyramids_built = checker_.stats().pyramids_built;
+  res.pyramid_time_s = checker_.stats().inflation_time_s;
+  res.total_time_s = seconds(start, Clock::now());
+  return res;
+}
+
+}  // namespace rappids

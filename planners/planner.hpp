@@ -1,0 +1,122 @@
+#pragma once
+// The RAPPIDS planner for one depth frame (Algorithm 1 of the paper): sample
+// candidates, keep the best one that passes, in this order, the cost,
+// input-feasibility, velocity-admissibility and collision checks.
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "planners/collision_checker.hpp"
+#include "planners/input_feasibility.hpp"
+#include "planners/sampler.hpp"
+#include "planners/strategy_registry.hpp"
+#include "planners/trajectory.hpp"
+#include "planners/utility.hpp"
+#include "planners/velocity_admissibility.hpp"
+#include "scenes/camera_model.hpp"
+
+namespace rappids {
+
+/// How each candidate ended (exactly one each), in the order of the checks.
+enum class CandidateStatus : int {
+  kHigherCost = 0,        ///< utility not better than the best so far / utility_to_beat
+  kInputInfeasible = 1,   ///< thrust or body rate out of limits (or indeterminable)
+  kVelocityInadmissible = 2,
+  kInCollision = 3,
+  kCollisionFree = 4,     ///< passed everything and became the best so far
+};
+constexpr int kNumCandidateStatuses = 5;
+/// "higher_cost", "input_infeasible", "velocity_inadmissible", "in_collision", "collision_free".
+const char* to_string(CandidateStatus s);
+
+/// When the planner stops: after max_candidates candidates, or when max_time_s
+/// of wall time has passed, whichever comes first; -1 disables a limit (not
+/// both). Deterministic runs use only the count.
+struct PlannerBudget {
+  int max_candidates = 1000;
+  double max_time_s = -1.0;  ///< [s]
+  void validate() const;
+};
+
+struct PlannerConfig {
+  /// Sampler (see the registry): the paper's FOV margin by default.
+  std::string sampler = "fov-margin";
+  StrategyParams sampler_params;  ///< empty: the sampler's defaults
+  /// Utility: the paper's goal progress by default.
+  std::string utility = "goal-progress";
+  StrategyParams utility_params;
+  InputLimits input_limits;         ///< mass-normalised thrust and body rate limits
+  VelocityLimit velocity_limit;     ///< per world axis (the paper: 3 m/s)
+  CollisionCheckerConfig collision;
+  PlannerBudget budget;
+  /// Measure per-stage wall times (costs a few clock reads per candidate
+  /// that passes the cost check).
+  bool measure_stage_times = true;
+  /// Throws std::invalid_argument naming the first bad field (strategy names
+  /// and parameters are checked when the planner is made).
+  void validate() const;
+};
+
+/// One frame's input. The trajectory starts at p0 = origin of C.
+struct PlannerInput {
+  const DepthImage* depth = nullptr;  ///< must outlive plan()
+  PinholeIntrinsics intrinsics;
+  Eigen::Vector3d v0_C = Eigen::Vector3d::Zero();       ///< [m/s]
+  Eigen::Vector3d a0_C = Eigen::Vector3d::Zero();       ///< [m/s^2]
+  Eigen::Vector3d goal_C = Eigen::Vector3d::UnitZ();    ///< [m]
+  Eigen::Vector3d gravity_C = Eigen::Vector3d(0.0, 9.81, 0.0);  ///< [m/s^2] gravity in C
+  Eigen::Matrix3d R_WC = Eigen::Matrix3d::Identity();   ///< rotates C vectors into W
+  /// Utility of the remaining part of the trajectory being tracked (the
+  /// "known" cost of Algorithm 1): a candidate must beat it.
+  std::optional<double> utility_to_beat;
+  std::uint64_t seed = 0;  ///< seeds the candidate sampling
+};
+
+/// Wall time per stage [s]. Trajectory construction counts as feasibility;
+/// cost includes building trajectories only for utilities that need them.
+struct StageTimes {
+  double sampling_s = 0, cost_s = 0, feasibility_s = 0, velocity_s = 0, collision_s = 0;
+};
+
+struct PlanResult {
+  bool found = false;
+  Trajectory trajectory;       ///< in C; valid iff found
+  double utility = 0.0;        ///< of trajectory; valid iff found
+  std::array<int, kNumCandidateStatuses> status_counts{};  ///< indexed by CandidateStatus
+  int candidates = 0;          ///< evaluated (= sum of status_counts)
+  int pyramids_built = 0;
+  double pyramid_time_s = 0.0; ///< part of collision time spent inflating
+  StageTimes times;
+  double total_time_s = 0.0;
+};
+
+class Planner {
+ public:
+  /// Uses the built-in strategies.
+  explicit Planner(const PlannerConfig& config);
+  /// Strategies come from `registry` (only used while constructing).
+  Planner(const PlannerConfig& config, const StrategyRegistry& registry);
+
+  /// Plans for one frame. Allocation-free after the first frame of a given
+  /// image size.
+  PlanResult plan(const PlannerInput& input);
+
+  const PlannerConfig& config() const { return cfg_; }
+  const PyramidCollisionChecker& collision_checker() const { return checker_; }
+
+ private:
+  static constexpr int kBatch = 64;
+  PlannerConfig cfg_;
+  std::unique_ptr<Sampler> sampler_;
+  std::unique_ptr<Utility> utility_;
+  PyramidCollisionChecker checker_;
+  std::array<Candidate, kBatch> cand_{};
+  std::array<double, kBatch> util_{};
+  std::array<Trajectory, kBatch> traj_{};
+};
+
+}  // namespace rappids

@@ -1,0 +1,582 @@
+#include "planners/pyramid.hpp"
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+// Geometry of the separation tests (all planes pass through the origin).
+//
+// A pixel with left boundary column c and depth d (the first obstacle it
+// reports) hides the region H = {u >= c, z >= d} (u = fx x / z + cx), which
+// lies in the half-space x >= a_c z, a_c = (c - cx) / fx. The pyramid lies
+// in x <= a_R z. Two planes separate them:
+//  - the pyramid's face: every q in H has distance
+//      z_q (a_q - a_R) / sqrt(1 + a_R^2) >= d (a_c - a_R) / sqrt(1 + a_R^2);
+//  - the obstacle's edge plane x = a_c z: every pyramid point p with
+//    z_p >= min_check_distance m has distance
+//      z_p (a_c - a_p) / sqrt(1 + a_c^2) >= m (a_c - a_R) / sqrt(1 + a_c^2).
+// The pixel is cleared if either is >= radius ("d-term", "m-term"), or if
+// d >= base + radius. The same holds mirrored for the left face and, with
+// fy/cy and rows, for the top and bottom faces. Shrinking the rectangle
+// keeps every cleared pixel cleared: the m-term grows as the face moves
+// inward; for the d-term, sqrt(1 + a_R^2) is replaced by its maximum over
+// every position the face can still take (between the sample point and its
+// current position), which makes it monotone too.
+//
+// Why the pyramid is clear: every pixel of the expanded rectangle is at least
+// base + radius deep, so everything it shows or hides is at least radius
+// behind the base plane; every other pixel nearer than that is cleared by a
+// face as above (pixels beyond the "bands" are cleared by the m-term whatever
+// their depth, the rest are scanned); the final rectangle lies inside the
+// expanded one, inside the usable image area.
+
+namespace rappids {
+
+namespace {
+inline double hyp(double a) { return std::sqrt(1.0 + a * a); }
+}  // namespace
+
+Pyramid Pyramid::from_bounds(int left, int top, int right, int bottom, double depth,
+                             const PinholeIntrinsics& K) {
+  if (!(left < right) || !(top < bottom) || !(depth > 0.0))
+    throw std::invalid_argument("Pyramid::from_bounds: invalid bounds [" + std::to_string(left) +
+                                "," + std::to_string(right) + "]x[" + std::to_string(top) + "," +
+                                std::to_string(bottom) + "] depth " + std::to_string(depth));
+  Pyramid p;
+  p.left = left;
+  p.top = top;
+  p.right = right;
+  p.bottom = bottom;
+  p.depth = depth;
+  const double aR = (right - K.cx) / K.fx, aL = (left - K.cx) / K.fx;
+  const double bT = (top - K.cy) / K.fy, bB = (bottom - K.cy) / K.fy;
+  p.normals[0] = Eigen::Vector3d(-1.0, 0.0, aR) / hyp(aR);  // inside: x <= aR z
+  p.normals[1] = Eigen::Vector3d(0.0, 1.0, -bT) / hyp(bT);  // inside: y >= bT z
+  p.normals[2] = Eigen::Vector3d(1.0, 0.0, -aL) / hyp(aL);  // inside: x >= aL z
+  p.normals[3] = Eigen::Vector3d(0.0, -1.0, bB) / hyp(bB);  // inside: y <= bB z
+  p.volume = (aR - aL) * (bB - bT) * depth * depth * depth / 3.0;
+  return p;
+}
+
+PyramidInflater::PyramidInflater(const InflationParams& params) : p_(params) {}
+
+void PyramidInflater::reset(const DepthImage& depth, const PinholeIntrinsics& K) {
+  K.validate();
+  if (depth.width != K.width || depth.height != K.height ||
+      depth.mm.size() != static_cast<std::size_t>(K.width) * K.height)
+    throw std::invalid_argument("PyramidInflater::reset: depth image " +
+                                std::to_string(depth.width) + "x" + std::to_string(depth.height) +
+                                " does not match intrinsics " + std::to_string(K.width) + "x" +
+                                std::to_string(K.height));
+  const double ax0 = std::abs((0 - K.cx) / K.fx), ax1 = std::abs((K.width - K.cx) / K.fx);
+  const double ay0 = std::abs((0 - K.cy) / K.fy), ay1 = std::abs((K.height - K.cy) / K.fy);
+  if (!(ax0 * ax1 < 1.0) || !(ay0 * ay1 < 1.0))
+    throw std::invalid_argument(
+        "PyramidInflater::reset: field of view too wide (tan of the half angles multiply to >= 1)");
+  K_ = K;
+  img_ = depth.mm.data();
+  w_ = K.width;
+  h_ = K.height;
+  bw_ = (w_ + kBlock - 1) / kBlock;
+  bh_ = (h_ + kBlock - 1) / kBlock;
+  bias_ = p_.no_return == NoReturnPolicy::kFreeToMaxRange ? 1 : 0;
+  max_range_mm_ = static_cast<int>(std::floor(K.max_range * 1000.0));
+  const int ex = static_cast<int>(std::ceil(K.fx * p_.fov_clearance / p_.min_check_distance));
+  const int ey = static_cast<int>(std::ceil(K.fy * p_.fov_clearance / p_.min_check_distance));
+  al_ = ex;
+  ar_ = w_ - ex;
+  at_ = ey;
+  ab_ = h_ - ey;
+  blocks_.resize(static_cast<std::size_t>(bw_) * bh_);
+  sw_ = (bw_ + kSuper - 1) / kSuper;
+  sh_ = (bh_ + kSuper - 1) / kSuper;
+  supers_.resize(static_cast<std::size_t>(sw_) * sh_);
+  sqx_.resize(w_ + 1);
+  sqy_.resize(h_ + 1);
+  for (int c = 0; c <= w_; ++c) sqx_[c] = hyp(ax(c));
+  for (int y = 0; y <= h_; ++y) sqy_[y] = hyp(ay(y));
+  ax_.resize(w_ + 1);
+  ay_.resize(h_ + 1);
+  mx_.resize(w_ + 1);
+  my_.resize(h_ + 1);
+  for (int c = 0; c <= w_; ++c) {
+    ax_[c] = ax(c);
+    mx_[c] = p_.radius * sqx_[c] / p_.min_check_distance;
+  }
+  for (int y = 0; y <= h_; ++y) {
+    ay_[y] = ay(y);
+    my_[y] = p_.radius * sqy_[y] / p_.min_check_distance;
+  }
+  dirty_.resize(std::max(bw_, bh_) + 1);
+  colmin_.resize(w_);
+  blocks_valid_ = false;
+}
+
+void PyramidInflater::build_blocks() {
+  // Unsigned 16-bit minima via signed ones (x ^ 0x8000 maps unsigned order
+  // to signed order), which SSE2 vectorises.
+  const std::uint16_t bias = bias_;
+  std::int16_t* cm = colmin_.data();
+  auto key = [bias](std::uint16_t v) {
+    return static_cast<std::int16_t>(static_cast<std::uint16_t>(static_cast<std::uint16_t>(v - bias) ^ 0x8000u));
+  };
+  for (int by = 0; by < bh_; ++by) {
+    const int y0 = by * kBlock, y1 = std::min(h_, y0 + kBlock);
+    const std::uint16_t* row = img_ + static_cast<std::size_t>(y0) * w_;
+    for (int c = 0; c < w_; ++c) cm[c] = key(row[c]);
+    for (int y = y0 + 1; y < y1; ++y) {
+      row = img_ + static_cast<std::size_t>(y) * w_;
+      for (int c = 0; c < w_; ++c) cm[c] = std::min(cm[c], key(row[c]));
+    }
+    for (int bx = 0; bx < bw_; ++bx) {
+      const int c0 = bx * kBlock, c1 = std::min(w_, c0 + kBlock);
+      std::int16_t m = cm[c0];
+      for (int c = c0 + 1; c < c1; ++c) m = std::min(m, cm[c]);
+      blocks_[static_cast<std::size_t>(by) * bw_ + bx] =
+          static_cast<std::uint16_t>(static_cast<std::uint16_t>(m) ^ 0x8000u);
+    }
+  }
+  std::fill(supers_.begin(), supers_.end(), 0xFFFF);
+  for (int by = 0; by < bh_; ++by)
+    for (int bx = 0; bx < bw_; ++bx) {
+      std::uint16_t& sm = supers_[static_cast<std::size_t>(by / kSuper) * sw_ + bx / kSuper];
+      sm = std::min(sm, blocks_[static_cast<std::size_t>(by) * bw_ + bx]);
+    }
+  blocks_valid_ = true;
+}
+
+// ---- expansion --------------------------------------------------------------
+// Each turn moves an edge to the next block boundary. Blocks whose minimum is
+// at least the current nearest depth cannot change anything and are skipped;
+// the others are read pixel by pixel.
+
+bool PyramidInflater::grow_right(Rect& e, int dreq, int& dexp) {
+  if (e.r >= ar_) return false;
+  const int rn = std::min((e.r / kBlock + 1) * kBlock, ar_);
+  const int bx = e.r / kBlock;
+  int nd = 0;
+  for (int by = e.t / kBlock; by <= (e.b - 1) / kBlock; ++by)
+    if (blk(bx, by) < dexp) dirty_[nd++] = by;
+  if (nd == 0) {
+    e.r = rn;
+    return true;
+  }
+  for (int c = e.r; c < rn; ++c) {
+    int m = 0xFFFF;
+    for (int i = 0; i < nd; ++i) {
+      const int y0 = std::max(e.t, dirty_[i] * kBlock), y1 = std::min(e.b, dirty_[i] * kBlock + kBlock);
+      for (int y = y0; y < y1; ++y) m = std::min(m, pix(c, y));
+    }
+    if (m < dreq) return false;
+    dexp = std::min(dexp, m);
+    e.r = c + 1;
+  }
+  return true;
+}
+
+bool PyramidInflater::grow_left(Rect& e, int dreq, int& dexp) {
+  if (e.l <= al_) return false;
+  const int ln = std::max(((e.l - 1) / kBlock) * kBlock, al_);
+  const int bx = (e.l - 1) / kBlock;
+  int nd = 0;
+  for (int by = e.t / kBlock; by <= (e.b - 1) / kBlock; ++by)
+    if (blk(bx, by) < dexp) dirty_[nd++] = by;
+  if (nd == 0) {
+    e.l = ln;
+    return true;
+  }
+  for (int c = e.l - 1; c >= ln; --c) {
+    int m = 0xFFFF;
+    for (int i = 0; i < nd; ++i) {
+      const int y0 = std::max(e.t, dirty_[i] * kBlock), y1 = std::min(e.b, dirty_[i] * kBlock + kBlock);
+      for (int y = y0; y < y1; ++y) m = std::min(m, pix(c, y));
+    }
+    if (m < dreq) return false;
+    dexp = std::min(dexp, m);
+    e.l = c;
+  }
+  return true;
+}
+
+bool PyramidInflater::grow_top(Rect& e, int dreq, int& dexp) {
+  if (e.t <= at_) return false;
+  const int tn = std::max(((e.t - 1) / kBlock) * kBlock, at_);
+  const int by = (e.t - 1) / kBlock;
+  int nd = 0;
+  for (int bx = e.l / kBlock; bx <= (e.r - 1) / kBlock; ++bx)
+    if (blk(bx, by) < dexp) dirty_[nd++] = bx;
+  if (nd == 0) {
+    e.t = tn;
+    return true;
+  }
+  for (int y = e.t - 1; y >= tn; --y) {
+    int m = 0xFFFF;
+    for (int i = 0; i < nd; ++i) {
+      const int c0 = std::max(e.l, dirty_[i] * kBlock), c1 = std::min(e.r, dirty_[i] * kBlock + kBlock);
+      for (int c = c0; c < c1; ++c) m = std::min(m, pix(c, y));
+    }
+    if (m < dreq) return false;
+    dexp = std::min(dexp, m);
+    e.t = y;
+  }
+  return true;
+}
+
+bool PyramidInflater::grow_bottom(Rect& e, int dreq, int& dexp) {
+  if (e.b >= ab_) return false;
+  const int bn = std::min((e.b / kBlock + 1) * kBlock, ab_);
+  const int by = e.b / kBlock;
+  int nd = 0;
+  for (int bx = e.l / kBlock; bx <= (e.r - 1) / kBlock; ++bx)
+    if (blk(bx, by) < dexp) dirty_[nd++] = bx;
+  if (nd == 0) {
+    e.b = bn;
+    return true;
+  }
+  for (int y = e.b; y < bn; ++y) {
+    int m = 0xFFFF;
+    for (int i = 0; i < nd; ++i) {
+      const int c0 = std::max(e.l, dirty_[i] * kBlock), c1 = std::min(e.r, dirty_[i] * kBlock + kBlock);
+      for (int c = c0; c < c1; ++c) m = std::min(m, pix(c, y));
+    }
+    if (m < dreq) return false;
+    dexp = std::min(dexp, m);
+    e.b = y + 1;
+  }
+  return true;
+}
+
+// A pixel nearer than dreq needs a face at least f r / d > f r / dreq pixels
+// from it (d-term and m-term alike, as m < dreq), on the far side of the
+// point by pixel_buffer: if one lies within that reach of the point both
+// horizontally and vertically, no face can clear it and inflation must fail.
+bool PyramidInflater::window_clear(double u, double v, int dreq_mm) {
+  const double dreq = dreq_mm * 1e-3, buf = p_.pixel_buffer;
+  const double wx = buf + K_.fx * p_.radius / dreq, wy = buf + K_.fy * p_.radius / dreq;
+  // Pixels whose nearest edge is within the reach: columns c with
+  // c < u + wx and c + 1 > u - wx.
+  const int c0 = std::max(0, static_cast<int>(std::floor(u - wx))), c1 = std::min(w_, static_cast<int>(std::ceil(u + wx)));
+  const int r0 = std::max(0, static_cast<int>(std::floor(v - wy))), r1 = std::min(h_, static_cast<int>(std::ceil(v + wy)));
+  const int dreq_b = dreq_mm - bias_;
+  for (int by = r0 / kBlock; by <= (r1 - 1) / kBlock; ++by) {
+    const int y0 = std::max(r0, by * kBlock), y1 = std::min(r1, by * kBlock + kBlock);
+    for (int bx = c0 / kBlock; bx <= (c1 - 1) / kBlock; ++bx) {
+      if (blk(bx, by) >= dreq_b) continue;
+      const int x0 = std::max(c0, bx * kBlock), x1 = std::min(c1, bx * kBlock + kBlock);
+      for (int y = y0; y < y1; ++y)
+        for (int c = x0; c < x1; ++c)
+          if (pix(c, y) < dreq_b) return false;
+    }
+  }
+  return true;
+}
+
+bool PyramidInflater::expand(int col0, int row0, int dreq, Rect& e, int& dexp) {
+  dexp = pix(col0, row0);
+  if (dexp < dreq) return false;
+  e = {col0, row0, col0 + 1, row0 + 1};
+  bool r = true, t = true, l = true, b = true;
+  while (r || t || l || b) {
+    if (r) r = grow_right(e, dreq, dexp);
+    if (t) t = grow_top(e, dreq, dexp);
+    if (l) l = grow_left(e, dreq, dexp);
+    if (b) b = grow_bottom(e, dreq, dexp);
+  }
+  return true;
+}
+
+// ---- separation predicates --------------------------------------------------
+
+bool PyramidInflater::sep_right(int R, int c, double d) const {
+  const double aR = ax(R), ac = ax(c), diff = ac - aR;
+  if (!(diff > 0.0)) return false;
+  const double r = p_.radius;
+  if (diff >= r * hx(c) / p_.min_check_distance) return true;
+  return diff * d >= r * std::max(su_, hx(R));
+}
+bool PyramidInflater::sep_left(int L, int c, double d) const {
+  const double aL = ax(L), ae = ax(c + 1), diff = aL - ae;
+  if (!(diff > 0.0)) return false;
+  const double r = p_.radius;
+  if (diff >= r * hx(c + 1) / p_.min_check_distance) return true;
+  return diff * d >= r * std::max(su_, hx(L));
+}
+bool PyramidInflater::sep_top(int T, int y, double d) const {
+  const double bT = ay(T), be = ay(y + 1), diff = bT - be;
+  if (!(diff > 0.0)) return false;
+  const double r = p_.radius;
+  if (diff >= r * hy(y + 1) / p_.min_check_distance) return true;
+  return diff * d >= r * std::max(sv_, hy(T));
+}
+bool PyramidInflater::sep_bottom(int B, int y, double d) const {
+  const double bB = ay(B), by = ay(y), diff = by - bB;
+  if (!(diff > 0.0)) return false;
+  const double r = p_.radius;
+  if (diff >= r * hy(y) / p_.min_check_distance) return true;
+  return diff * d >= r * std::max(sv_, hy(B));
+}
+
+// Largest position a face may take to clear the pixel: closed form, then
+// verified against the predicate (which is monotone in the position).
+// s = sqrt(1 + a_point^2); returns the face coordinate in slope units.
+namespace {
+// Largest slope a_R < a_c with (a_c - a_R) d >= r max(s, sqrt(1 + a_R^2)) or
+// (a_c - a_R) m >= r sqrt(1 + a_c^2).
+double max_slope_clearing(double ac, double d, double r, double m, double s) {
+  double best = ac - r * hyp(ac) / m;
+  const double k = r / d;
+  if (k < 1.0) {
+    const double a1 = (ac - k * std::sqrt(1.0 + ac * ac - k * k)) / (1.0 - k * k);
+    best = std::max(best, std::min(a1, ac - r * s / d));
+  }
+  return best;
+}
+}  // namespace
+
+int PyramidInflater::right_allowed(int c, double d) const {
+  const double a = max_slope_clearing(ax(c), d, p_.radius, p_.min_check_distance, su_);
+  int R = static_cast<int>(std::floor(std::min(K_.cx + K_.fx * a, static_cast<double>(c))));
+  while (R > lo_u_ && !sep_right(R, c, d)) --R;
+  return R;
+}
+int PyramidInflater::left_allowed(int c, double d) const {
+  // Mirror: slopes negate.
+  const double a = -max_slope_clearing(-ax(c + 1), d, p_.radius, p_.min_check_distance, su_);
+  int L = static_cast<int>(std::ceil(std::max(K_.cx + K_.fx * a, static_cast<double>(c + 1))));
+  while (L < hi_u_ && !sep_left(L, c, d)) ++L;
+  return L;
+}
+int PyramidInflater::top_allowed(int y, double d) const {
+  const double b = -max_slope_clearing(-ay(y + 1), d, p_.radius, p_.min_check_distance, sv_);
+  int T = static_cast<int>(std::ceil(std::max(K_.cy + K_.fy * b, static_cast<double>(y + 1))));
+  while (T < hi_v_ && !sep_top(T, y, d)) ++T;
+  return T;
+}
+int PyramidInflater::bottom_allowed(int y, double d) const {
+  const double b = max_slope_clearing(ay(y), d, p_.radius, p_.min_check_distance, sv_);
+  int B = static_cast<int>(std::floor(std::min(K_.cy + K_.fy * b, static_cast<double>(y))));
+  while (B > lo_v_ && !sep_bottom(B, y, d)) --B;
+  return B;
+}
+
+// ---- shrinking --------------------------------------------------------------
+
+bool PyramidInflater::separate_pixel(int c, int y, int p, double u, double v, Rect& f) {
+  const int mm = p + bias_;
+  const double d = (mm == 0) ? K_.min_range : mm * 1e-3;
+  const double buf = p_.pixel_buffer;
+  long best_loss = LONG_MAX;
+  int which = -1, pos = 0;
+  const long hgt = f.b - f.t, wid = f.r - f.l;
+  // Each option must keep the sample point pixel_buffer inside. A face that
+  // already clears the pixel (threshold rounding) needs no move.
+  // Only faces on the far side of the pixel from the point can clear it.
+  if (c > u + buf) {
+    const int R = right_allowed(c, d);
+    if (c >= f.r && R >= f.r) return true;
+    if (R > u + buf && R < f.r) {
+      const long loss = (f.r - R) * hgt;
+      if (loss < best_loss) { best_loss = loss; which = 0; pos = R; }
+    }
+  }
+  if (c + 1 < u - buf) {
+    const int L = left_allowed(c, d);
+    if (c < f.l && L <= f.l) return true;
+    if (L < u - buf && L > f.l) {
+      const long loss = (L - f.l) * hgt;
+      if (loss < best_loss) { best_loss = loss; which = 2; pos = L; }
+    }
+  }
+  if (y + 1 < v - buf) {
+    const int T = top_allowed(y, d);
+    if (y < f.t && T <= f.t) return true;
+    if (T < v - buf && T > f.t) {
+      const long loss = (T - f.t) * wid;
+      if (loss < best_loss) { best_loss = loss; which = 1; pos = T; }
+    }
+  }
+  if (y > v + buf) {
+    const int B = bottom_allowed(y, d);
+    if (y >= f.b && B >= f.b) return true;
+    if (B > v + buf && B < f.b) {
+      const long loss = (f.b - B) * wid;
+      if (loss < best_loss) { best_loss = loss; which = 3; pos = B; }
+    }
+  }
+  switch (which) {
+    case 0: f.r = pos; break;
+    case 1: f.t = pos; break;
+    case 2: f.l = pos; break;
+    case 3: f.b = pos; break;
+    default: return false;
+  }
+  set_faces(f);
+  return true;
+}
+
+void PyramidInflater::set_faces(const Rect& f) {
+  const double r = p_.radius;
+  aR_ = ax_[f.r];
+  aL_ = ax_[f.l];
+  bT_ = ay_[f.t];
+  bB_ = ay_[f.b];
+  rsR_ = r * std::max(su_, sqx_[f.r]);
+  rsL_ = r * std::max(su_, sqx_[f.l]);
+  rsT_ = r * std::max(sv_, sqy_[f.t]);
+  rsB_ = r * std::max(sv_, sqy_[f.b]);
+}
+
+namespace {
+inline int nth(int lo, int hi, bool rev, int i) { return rev ? hi - 1 - i : lo + i; }
+}  // namespace
+
+// Pixels are visited nearest to the rectangle first (per the order flags),
+// so that the obstacle that binds a face usually comes first and the
+// pixels behind it are then already cleared.
+bool PyramidInflater::scan_region(int c0, int c1, int y0, int y1, const Order& o, int thr, double u,
+                                  double v, Rect& f) {
+  if (c0 >= c1 || y0 >= y1) return true;
+  constexpr int S = kBlock * kSuper;
+  const int sx0 = c0 / S, nsx = (c1 - 1) / S - sx0 + 1, sy0 = y0 / S, nsy = (y1 - 1) / S - sy0 + 1;
+  const int n_outer = o.col_major ? nsx : nsy, n_inner = o.col_major ? nsy : nsx;
+  for (int i = 0; i < n_outer; ++i)
+    for (int j = 0; j < n_inner; ++j) {
+      const int sx = nth(sx0, sx0 + nsx, o.c_rev, o.col_major ? i : j);
+      const int sy = nth(sy0, sy0 + nsy, o.y_rev, o.col_major ? j : i);
+      if (supers_[static_cast<std::size_t>(sy) * sw_ + sx] >= thr) continue;
+      if (!scan_blocks(std::max(c0, sx * S), std::min(c1, sx * S + S), std::max(y0, sy * S),
+                       std::min(y1, sy * S + S), o, thr, u, v, f))
+        return false;
+    }
+  return true;
+}
+
+bool PyramidInflater::scan_blocks(int c0, int c1, int y0, int y1, const Order& o, int thr, double u,
+                                  double v, Rect& f) {
+  const int bx0 = c0 / kBlock, nbx = (c1 - 1) / kBlock - bx0 + 1;
+  const int by0 = y0 / kBlock, nby = (y1 - 1) / kBlock - by0 + 1;
+  const int n_outer = o.col_major ? nbx : nby, n_inner = o.col_major ? nby : nbx;
+  for (int i = 0; i < n_outer; ++i)
+    for (int j = 0; j < n_inner; ++j) {
+      const int bx = nth(bx0, bx0 + nbx, o.c_rev, o.col_major ? i : j);
+      const int by = nth(by0, by0 + nby, o.y_rev, o.col_major ? j : i);
+      const int bmin = blk(bx, by);
+      if (bmin >= thr) continue;
+      const int rc0 = std::max(c0, bx * kBlock), rc1 = std::min(c1, bx * kBlock + kBlock);
+      const int ry0 = std::max(y0, by * kBlock), ry1 = std::min(y1, by * kBlock + kBlock);
+      // Whole-block clearance: the block's worst pixel (nearest the face, at
+      // the block's minimum depth) for the d-term, every line for the m-term.
+      const double dmin = depth_of(bmin);
+      if (rc0 >= f.r) {
+        bool ok = (ax_[rc0] - aR_) * dmin >= rsR_;
+        if (!ok) {
+          ok = true;
+          for (int c = rc0; c < rc1 && ok; ++c) ok = ax_[c] - aR_ >= mx_[c];
+        }
+        if (ok) continue;
+      }
+      if (rc1 <= f.l) {
+        bool ok = (aL_ - ax_[rc1]) * dmin >= rsL_;
+        if (!ok) {
+          ok = true;
+          for (int c = rc0; c < rc1 && ok; ++c) ok = aL_ - ax_[c + 1] >= mx_[c + 1];
+        }
+        if (ok) continue;
+      }
+      if (ry1 <= f.t) {
+        bool ok = (bT_ - ay_[ry1]) * dmin >= rsT_;
+        if (!ok) {
+          ok = true;
+          for (int y = ry0; y < ry1 && ok; ++y) ok = bT_ - ay_[y + 1] >= my_[y + 1];
+        }
+        if (ok) continue;
+      }
+      if (ry0 >= f.b) {
+        bool ok = (ay_[ry0] - bB_) * dmin >= rsB_;
+        if (!ok) {
+          ok = true;
+          for (int y = ry0; y < ry1 && ok; ++y) ok = ay_[y] - bB_ >= my_[y];
+        }
+        if (ok) continue;
+      }
+      const int npx = rc1 - rc0, npy = ry1 - ry0;
+      const int m_outer = o.col_major ? npx : npy, m_inner = o.col_major ? npy : npx;
+      for (int a = 0; a < m_outer; ++a)
+        for (int b = 0; b < m_inner; ++b) {
+          const int c = nth(rc0, rc1, o.c_rev, o.col_major ? a : b);
+          const int y = nth(ry0, ry1, o.y_rev, o.col_major ? b : a);
+          const int p = pix(c, y);
+          if (p >= thr) continue;
+          if (cleared(c, y, depth_of(p), f)) continue;
+          if (!separate_pixel(c, y, p, u, v, f)) return false;
+        }
+    }
+  return true;
+}
+
+bool PyramidInflater::shrink(const Rect& e, int thr, double u, double v, Rect& f) {
+  f = e;
+  // Bands beyond which the m-term clears any pixel (computed exactly, no
+  // monotonicity assumed).
+  band_r_ = e.r;
+  for (int c = w_ - 1; c >= e.r; --c)
+    if (!(ax_[c] - ax_[e.r] >= mx_[c])) { band_r_ = c + 1; break; }
+  band_l_ = e.l;
+  for (int c = 0; c < e.l; ++c)
+    if (!(ax_[e.l] - ax_[c + 1] >= mx_[c + 1])) { band_l_ = c; break; }
+  band_b_ = e.b;
+  for (int y = h_ - 1; y >= e.b; --y)
+    if (!(ay_[y] - ay_[e.b] >= my_[y])) { band_b_ = y + 1; break; }
+  band_t_ = e.t;
+  for (int y = 0; y < e.t; ++y)
+    if (!(ay_[e.t] - ay_[y + 1] >= my_[y + 1])) { band_t_ = y; break; }
+  set_faces(f);
+  // Sides first (their pixels mostly have a single face to move), then corners.
+  // {col_major, c_rev, y_rev}: nearest to the rectangle first.
+  if (!scan_region(e.r, band_r_, e.t, e.b, {true, false, false}, thr, u, v, f)) return false;
+  if (!scan_region(band_l_, e.l, e.t, e.b, {true, true, false}, thr, u, v, f)) return false;
+  if (!scan_region(e.l, e.r, band_t_, e.t, {false, false, true}, thr, u, v, f)) return false;
+  if (!scan_region(e.l, e.r, e.b, band_b_, {false, false, false}, thr, u, v, f)) return false;
+  if (!scan_region(e.r, band_r_, band_t_, e.t, {false, false, true}, thr, u, v, f)) return false;
+  if (!scan_region(e.r, band_r_, e.b, band_b_, {false, false, false}, thr, u, v, f)) return false;
+  if (!scan_region(band_l_, e.l, band_t_, e.t, {false, true, true}, thr, u, v, f)) return false;
+  if (!scan_region(band_l_, e.l, e.b, band_b_, {false, true, false}, thr, u, v, f)) return false;
+  return true;
+}
+
+bool PyramidInflater::inflate(const Eigen::Vector3d& p_C, Pyramid& out) {
+  if (img_ == nullptr) throw std::logic_error("PyramidInflater::inflate before reset");
+  const double z = p_C.z();
+  if (!(z > 0.0)) return false;
+  const double u = K_.fx * p_C.x() / z + K_.cx, v = K_.fy * p_C.y() / z + K_.cy;
+  const double buf = p_.pixel_buffer;
+  if (!(al_ + buf < u && u < ar_ - buf && at_ + buf < v && v < ab_ - buf)) return false;
+  const double dreq_m = (z + p_.radius) * 1000.0;
+  if (!(dreq_m <= max_range_mm_)) return false;
+  const int dreq_mm = static_cast<int>(std::ceil(dreq_m));
+  if (dreq_mm > max_range_mm_) return false;
+  if (!blocks_valid_) build_blocks();
+  if (!window_clear(u, v, dreq_mm)) return false;
+  const int col0 = static_cast<int>(std::floor(u)), row0 = static_cast<int>(std::floor(v));
+  Rect e{};
+  int dexp = 0;
+  if (!expand(col0, row0, dreq_mm - bias_, e, dexp)) return false;
+  const int thr_mm = std::min(dexp + static_cast<int>(bias_), max_range_mm_);
+  const double base = thr_mm * 1e-3 - p_.radius;
+  if (!(base >= z)) return false;
+  su_ = hyp((u - K_.cx) / K_.fx);
+  sv_ = hyp((v - K_.cy) / K_.fy);
+  lo_u_ = static_cast<int>(std::floor(u + buf)) - 1;
+  hi_u_ = static_cast<int>(std::ceil(u - buf)) + 1;
+  lo_v_ = static_cast<int>(std::floor(v + buf)) - 1;
+  hi_v_ = static_cast<int>(std::ceil(v - buf)) + 1;
+  Rect f{};
+  if (!shrink(e, thr_mm - bias_, u, v, f)) return false;
+  if (!(f.l + buf < u && u < f.r - buf && f.t + buf < v && v < f.b - buf)) return false;
+  out = Pyramid::from_bounds(f.l, f.t, f.r, f.b, base, K_);
+  return true;
+}
+
+}  // namespace rappids

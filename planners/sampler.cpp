@@ -1,0 +1,81 @@
+#include "planners/sampler.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace rappids {
+
+namespace {
+[[noreturn]] void bad(const std::string& field, double value) {
+  throw std::invalid_argument(field + " is invalid: " + std::to_string(value));
+}
+}  // namespace
+
+void EndpointRanges::validate() const {
+  if (!(d_min > 0.0 && std::isfinite(d_min))) bad("EndpointRanges.d_min", d_min);
+  if (!(d_max >= d_min && std::isfinite(d_max))) bad("EndpointRanges.d_max", d_max);
+  if (!(T_min > 0.0 && std::isfinite(T_min))) bad("EndpointRanges.T_min", T_min);
+  if (!(T_max >= T_min && std::isfinite(T_max))) bad("EndpointRanges.T_max", T_max);
+}
+
+FovSampler::FovSampler(double margin, const EndpointRanges& ranges) : margin_(margin), ranges_(ranges) {
+  if (!(margin >= 0.0 && margin < 0.5)) bad("FovSampler.margin", margin);
+  ranges_.validate();
+}
+
+void FovSampler::begin_frame(const SamplerContext& ctx) {
+  if (ctx.intrinsics == nullptr) throw std::invalid_argument("FovSampler: SamplerContext.intrinsics is null");
+  const PinholeIntrinsics& K = *ctx.intrinsics;
+  fx_ = K.fx;
+  fy_ = K.fy;
+  cx_ = K.cx;
+  cy_ = K.cy;
+  // The window spans margin..1-margin of the field-of-view angle.
+  auto window = [this](double size, double f, double c, double& lo, double& hi) {
+    const double th0 = std::atan((0.0 - c) / f), th1 = std::atan((size - c) / f);
+    const double span = th1 - th0;
+    lo = margin_ == 0.0 ? 0.0 : c + f * std::tan(th0 + margin_ * span);
+    hi = margin_ == 0.0 ? size : c + f * std::tan(th1 - margin_ * span);
+  };
+  window(K.width, K.fx, K.cx, u0_, u1_);
+  window(K.height, K.fy, K.cy, v0_, v1_);
+}
+
+Candidate FovSampler::sample(const SamplerContext& /*ctx*/, Rng& rng) {
+  const double u = rng.uniform(u0_, u1_);
+  const double v = rng.uniform(v0_, v1_);
+  const double d = rng.uniform(ranges_.d_min, ranges_.d_max);
+  Candidate c;
+  c.T = rng.uniform(ranges_.T_min, ranges_.T_max);
+  c.pT_C = Eigen::Vector3d(d * (u - cx_) / fx_, d * (v - cy_) / fy_, d);
+  return c;
+}
+
+namespace {
+EndpointRanges read_ranges(ParamReader& r) {
+  EndpointRanges e;
+  e.d_min = r.get("d_min", e.d_min);
+  e.d_max = r.get("d_max", e.d_max);
+  e.T_min = r.get("T_min", e.T_min);
+  e.T_max = r.get("T_max", e.T_max);
+  return e;
+}
+}  // namespace
+
+std::unique_ptr<Sampler> make_full_fov_sampler(const StrategyParams& params) {
+  ParamReader r(params, "full-fov");
+  const EndpointRanges e = read_ranges(r);
+  r.finish();
+  return std::make_unique<FovSampler>(0.0, e);
+}
+
+std::unique_ptr<Sampler> make_fov_margin_sampler(const StrategyParams& params) {
+  ParamReader r(params, "fov-margin");
+  const EndpointRanges e = read_ranges(r);
+  const double margin = r.get("margin", 0.1);
+  r.finish();
+  return std::make_unique<FovSampler>(margin, e);
+}
+
+}  // namespace rappids

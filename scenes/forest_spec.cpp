@@ -1,0 +1,115 @@
+#include "scenes/forest_spec.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace rappids {
+namespace {
+
+constexpr double kHalfPi = 1.5707963267948966;
+// Sanity caps so a typo cannot exhaust memory.
+constexpr double kMaxExpectedCount = 1e6;   // trees or bushes per scene
+constexpr double kMaxGroundVertices = 1e8;
+
+[[noreturn]] void fail(const std::string& field, double value, const char* rule) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "ForestSpec." << field << " is invalid: " << value << " (" << rule << ")";
+  throw std::invalid_argument(os.str());
+}
+
+void check_finite(const std::string& field, double v) {
+  if (!std::isfinite(v)) fail(field, v, "must be finite");
+}
+void check_positive(const std::string& field, double v) {
+  if (!(std::isfinite(v) && v > 0.0)) fail(field, v, "must be finite and > 0");
+}
+void check_nonnegative(const std::string& field, double v) {
+  if (!(std::isfinite(v) && v >= 0.0)) fail(field, v, "must be finite and >= 0");
+}
+void check_range(const std::string& field, const Interval& r) {
+  check_finite(field + ".min", r.min);
+  check_finite(field + ".max", r.max);
+  if (r.min > r.max) fail(field + ".min", r.min, "must be <= max");
+}
+void check_positive_range(const std::string& field, const Interval& r) {
+  check_range(field, r);
+  if (!(r.min > 0.0)) fail(field + ".min", r.min, "must be > 0");
+}
+void check_unit_range(const std::string& field, const Interval& r) {  // within (0, 1]
+  check_positive_range(field, r);
+  if (!(r.max <= 1.0)) fail(field + ".max", r.max, "must be in (0, 1]");
+}
+
+}  // namespace
+
+void ForestSpec::validate() const {
+  check_positive("length", length);
+  check_positive("width", width);
+  check_nonnegative("density", density);
+  if (density * length * width > kMaxExpectedCount)
+    fail("density", density, "expected tree count density*length*width must be <= 1e6");
+
+  check_positive_range("trunk_radius", trunk_radius);
+  check_positive_range("trunk_height", trunk_height);
+  check_unit_range("taper", taper);
+  check_nonnegative("max_lean", max_lean);
+  if (!(max_lean < kHalfPi)) fail("max_lean", max_lean, "must be < pi/2");
+  check_nonnegative("trunk_sink", trunk_sink);
+
+  if (branch_count.min < 0) fail("branch_count.min", branch_count.min, "must be >= 0");
+  if (branch_count.min > branch_count.max) fail("branch_count.min", branch_count.min, "must be <= max");
+  if (branch_count.max > 1000) fail("branch_count.max", branch_count.max, "must be <= 1000");
+  check_positive_range("branch_length", branch_length);
+  check_positive_range("branch_radius", branch_radius);
+  check_unit_range("branch_taper", branch_taper);
+  check_range("branch_height", branch_height);
+  if (branch_height.min < 0.0) fail("branch_height.min", branch_height.min, "must be >= 0");
+  check_range("branch_elevation", branch_elevation);
+  if (branch_elevation.min < -kHalfPi) fail("branch_elevation.min", branch_elevation.min, "must be >= -pi/2");
+  if (branch_elevation.max > kHalfPi) fail("branch_elevation.max", branch_elevation.max, "must be <= pi/2");
+
+  check_nonnegative("bush_density", bush_density);
+  if (bush_density * length * width > kMaxExpectedCount)
+    fail("bush_density", bush_density, "expected bush count bush_density*length*width must be <= 1e6");
+  check_positive_range("bush_radius", bush_radius);
+  check_finite("bush_lift", bush_lift);
+  if (bush_lift < -1.0 || bush_lift > 1.0) fail("bush_lift", bush_lift, "must be in [-1, 1]");
+
+  check_nonnegative("ground_roughness", ground_roughness);
+  check_positive_range("ground_wavelength", ground_wavelength);
+  check_positive("ground_cell", ground_cell);
+  check_nonnegative("ground_margin", ground_margin);
+  if (rough_ground) {
+    const double nx = (length + 2.0 * ground_margin) / ground_cell + 2.0;
+    const double ny = (width + 2.0 * ground_margin) / ground_cell + 2.0;
+    if (nx * ny > kMaxGroundVertices)
+      fail("ground_cell", ground_cell, "height field would exceed 1e8 vertices");
+  }
+
+  check_nonnegative("clearing_radius", clearing_radius);
+  check_nonnegative("flight_height", flight_height);
+  check_positive("goal_distance", goal_distance);
+  if (goal_distance > length) fail("goal_distance", goal_distance, "must be <= length");
+}
+
+std::vector<std::string> ForestSpec::preset_names() { return {"sparse", "medium", "dense"}; }
+
+ForestSpec ForestSpec::preset(std::string_view name) {
+  ForestSpec s;
+  if (name == "sparse") {
+    s.density = 0.05;
+  } else if (name == "medium") {
+    s.density = 0.1;
+  } else if (name == "dense") {
+    s.density = 0.2;
+  } else {
+    std::string names;
+    for (const auto& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown forest family '" + std::string(name) + "' (valid: " + names + ")");
+  }
+  return s;
+}
+
+}  // namespace rappids

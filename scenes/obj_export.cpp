@@ -1,0 +1,169 @@
+#include "scenes/obj_export.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+#include <Eigen/Geometry>
+
+namespace rappids {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+constexpr double kPi = 3.141592653589793;
+
+std::uint32_t index_of_next(const TriangleMesh& m) { return static_cast<std::uint32_t>(m.vertices.size()); }
+
+/// Writes the mesh's vertices and faces; `base` is the number of vertices
+/// written before (OBJ indices are global and 1-based).
+void write_mesh(std::FILE* out, const TriangleMesh& m, std::uint64_t base) {
+  for (const auto& v : m.vertices) std::fprintf(out, "v %.6f %.6f %.6f\n", v.x(), v.y(), v.z());
+  for (const auto& t : m.triangles)
+    std::fprintf(out, "f %llu %llu %llu\n", static_cast<unsigned long long>(base + t[0] + 1),
+                 static_cast<unsigned long long>(base + t[1] + 1), static_cast<unsigned long long>(base + t[2] + 1));
+}
+
+}  // namespace
+
+void ObjOptions::validate() const {
+  auto bad = [](const char* f, double v) {
+    throw std::invalid_argument(std::string("ObjOptions.") + f + " is invalid: " + std::to_string(v));
+  };
+  if (cone_sides < 3 || cone_sides > 100000) bad("cone_sides", cone_sides);
+  if (sphere_slices < 3 || sphere_slices > 100000) bad("sphere_slices", sphere_slices);
+  if (sphere_stacks < 2 || sphere_stacks > 100000) bad("sphere_stacks", sphere_stacks);
+  if (!(flat_ground_margin >= 0.0) || !std::isfinite(flat_ground_margin)) bad("flat_ground_margin", flat_ground_margin);
+}
+
+void append_cone_mesh(const Cone& cone, int sides, TriangleMesh& mesh) {
+  const Eigen::Vector3d u = (cone.b - cone.a).normalized();
+  const Eigen::Vector3d helper = std::abs(u.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = u.cross(helper).normalized();
+  const Eigen::Vector3d e2 = u.cross(e1);  // (e1, e2, u) right-handed
+  const std::uint32_t base = index_of_next(mesh);
+  const auto n = static_cast<std::uint32_t>(sides);
+  for (int end = 0; end < 2; ++end) {
+    const Eigen::Vector3d& c = end == 0 ? cone.a : cone.b;
+    const double r = end == 0 ? cone.ra : cone.rb;
+    for (int i = 0; i < sides; ++i) {
+      const double th = kTwoPi * i / sides;
+      mesh.vertices.push_back(c + r * (std::cos(th) * e1 + std::sin(th) * e2));
+    }
+  }
+  const std::uint32_t ca = base + 2 * n, cb = ca + 1;
+  mesh.vertices.push_back(cone.a);
+  mesh.vertices.push_back(cone.b);
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const std::uint32_t j = (i + 1) % n;
+    const std::uint32_t ai = base + i, aj = base + j, bi = base + n + i, bj = base + n + j;
+    mesh.triangles.push_back({ai, aj, bj});
+    mesh.triangles.push_back({ai, bj, bi});
+    mesh.triangles.push_back({ca, aj, ai});  // cap at a faces -u
+    mesh.triangles.push_back({cb, bi, bj});  // cap at b faces +u
+  }
+}
+
+void append_sphere_mesh(const Sphere& s, int slices, int stacks, TriangleMesh& mesh) {
+  const std::uint32_t base = index_of_next(mesh);
+  const auto ns = static_cast<std::uint32_t>(slices);
+  mesh.vertices.push_back(s.center + s.radius * Eigen::Vector3d::UnitZ());  // north pole
+  for (int k = 1; k < stacks; ++k) {
+    const double polar = kPi * k / stacks;
+    for (int i = 0; i < slices; ++i) {
+      const double az = kTwoPi * i / slices;
+      mesh.vertices.push_back(s.center + s.radius * Eigen::Vector3d(std::sin(polar) * std::cos(az),
+                                                                    std::sin(polar) * std::sin(az), std::cos(polar)));
+    }
+  }
+  const std::uint32_t south = index_of_next(mesh);
+  mesh.vertices.push_back(s.center - s.radius * Eigen::Vector3d::UnitZ());
+  const auto ring = [&](int k, std::uint32_t i) { return base + 1 + static_cast<std::uint32_t>(k - 1) * ns + i % ns; };
+  for (std::uint32_t i = 0; i < ns; ++i) {
+    mesh.triangles.push_back({base, ring(1, i), ring(1, i + 1)});
+    for (int k = 1; k + 1 < stacks; ++k) {
+      mesh.triangles.push_back({ring(k, i), ring(k + 1, i), ring(k + 1, i + 1)});
+      mesh.triangles.push_back({ring(k, i), ring(k + 1, i + 1), ring(k, i + 1)});
+    }
+    mesh.triangles.push_back({south, ring(stacks - 1, i + 1), ring(stacks - 1, i)});
+  }
+}
+
+void append_ground_mesh(const Forest& forest, double margin, TriangleMesh& mesh) {
+  const Ground& g = forest.ground;
+  const std::uint32_t base = index_of_next(mesh);
+  if (!g.rough) {
+    const Eigen::Vector2d lo = forest.area_min.array() - margin, hi = forest.area_max.array() + margin;
+    mesh.vertices.push_back({lo.x(), lo.y(), g.z0});
+    mesh.vertices.push_back({hi.x(), lo.y(), g.z0});
+    mesh.vertices.push_back({hi.x(), hi.y(), g.z0});
+    mesh.vertices.push_back({lo.x(), hi.y(), g.z0});
+    mesh.triangles.push_back({base, base + 1, base + 2});
+    mesh.triangles.push_back({base, base + 2, base + 3});
+    return;
+  }
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i)
+      mesh.vertices.push_back({g.origin.x() + g.cell * i, g.origin.y() + g.cell * j, g.vertex_height(i, j)});
+  const auto v = [&](int i, int j) { return base + static_cast<std::uint32_t>(i + g.nx * j); };
+  for (int j = 0; j + 1 < g.ny; ++j) {
+    for (int i = 0; i + 1 < g.nx; ++i) {  // the diagonal (i, j)-(i+1, j+1), as Ground::height
+      mesh.triangles.push_back({v(i, j), v(i + 1, j), v(i + 1, j + 1)});
+      mesh.triangles.push_back({v(i, j), v(i + 1, j + 1), v(i, j + 1)});
+    }
+  }
+}
+
+void write_obj(const Forest& forest, const std::string& path, const ObjOptions& options) {
+  options.validate();
+  const std::string tmp = path + ".tmp";
+  std::FILE* out = std::fopen(tmp.c_str(), "w");
+  if (!out) throw std::runtime_error("write_obj: cannot open '" + path + "' for writing");
+  std::uint64_t written = 0;  // vertices so far
+  TriangleMesh mesh;
+  const auto flush = [&](const std::string& name) {
+    std::fprintf(out, "o %s\n", name.c_str());
+    write_mesh(out, mesh, written);
+    written += mesh.vertices.size();
+    mesh.vertices.clear();
+    mesh.triangles.clear();
+  };
+  std::fprintf(out, "# rappids-bench forest: %zu trees, %zu cones, %zu bushes; metres, z up\n",
+               forest.trees.size(), forest.cones.size(), forest.spheres.size());
+  std::vector<bool> in_tree(forest.cones.size(), false);
+  for (const auto& t : forest.trees) {
+    for (std::uint32_t c = t.first_cone; c < t.first_cone + t.cone_count && c < forest.cones.size(); ++c) {
+      append_cone_mesh(forest.cones[c], options.cone_sides, mesh);
+      in_tree[c] = true;
+    }
+    flush("tree_" + std::to_string(t.index));
+  }
+  for (std::size_t c = 0; c < forest.cones.size(); ++c) {  // cones not listed in any tree
+    if (in_tree[c]) continue;
+    append_cone_mesh(forest.cones[c], options.cone_sides, mesh);
+    flush("cone_" + std::to_string(c));
+  }
+  for (std::size_t k = 0; k < forest.spheres.size(); ++k) {
+    append_sphere_mesh(forest.spheres[k], options.sphere_slices, options.sphere_stacks, mesh);
+    flush("bush_" + std::to_string(k));
+  }
+  if (options.ground) {
+    append_ground_mesh(forest, options.flat_ground_margin, mesh);
+    flush("ground");
+  }
+  const bool ok = std::ferror(out) == 0;
+  if (std::fclose(out) != 0 || !ok) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write_obj: error writing '" + path + "'");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("write_obj: cannot write '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace rappids

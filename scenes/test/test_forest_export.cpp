@@ -1,0 +1,215 @@
+// OBJ export (meshes closed, outward, on the exact surfaces; the file parses
+// back) and the top-down map (colours where the shapes are).
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <utility>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "scenes/forest_generator.hpp"
+#include "scenes/obj_export.hpp"
+#include "scenes/shape_distance.hpp"
+#include "scenes/top_down_map.hpp"
+
+namespace rappids {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("rappids_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Every undirected edge in exactly two triangles, traversed in opposite
+// directions (closed and consistently oriented); returns the signed volume.
+double check_closed_and_volume(const TriangleMesh& m, std::uint32_t first_vertex = 0) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+  double volume = 0.0;
+  for (const auto& t : m.triangles) {
+    for (int e = 0; e < 3; ++e) ++directed[{t[e], t[(e + 1) % 3]}];
+    const Eigen::Vector3d a = m.vertices[t[0]], b = m.vertices[t[1]], c = m.vertices[t[2]];
+    volume += a.dot(b.cross(c)) / 6.0;
+  }
+  for (const auto& [edge, n] : directed) {
+    EXPECT_EQ(n, 1) << "edge used twice in one direction";
+    const auto it = directed.find({edge.second, edge.first});
+    EXPECT_TRUE(it != directed.end() && it->second == 1) << "open edge " << edge.first << "-" << edge.second;
+  }
+  (void)first_vertex;
+  return volume;
+}
+
+TEST(ObjExport, ConeMeshIsClosedOutwardAndOnTheSurface) {
+  const Cone c{{1, 2, 0.5}, {1.5, 2.2, 4.0}, 0.3, 0.12};
+  for (int sides : {3, 7, 20}) {
+    TriangleMesh m;
+    append_cone_mesh(c, sides, m);
+    EXPECT_EQ(m.vertices.size(), 2u * sides + 2);
+    EXPECT_EQ(m.triangles.size(), 4u * sides);
+    for (const auto& v : m.vertices) EXPECT_NEAR(cone_distance(c, v), 0.0, 1e-12);
+    // Vertices on the rims are on the exact surface: just outside is outside.
+    const Eigen::Vector3d centre = 0.5 * (c.a + c.b);
+    for (std::size_t k = 0; k < 2u * sides; ++k)
+      EXPECT_GT(cone_distance(c, m.vertices[k] + 1e-6 * (m.vertices[k] - centre).normalized()), 0.0);
+    // A frustum of regular n-gons: V = (n/2) sin(2 pi/n) L/3 (ra^2 + ra rb + rb^2).
+    const double L = (c.b - c.a).norm();
+    const double v = 0.5 * sides * std::sin(2 * kPi / sides) * L / 3.0 * (c.ra * c.ra + c.ra * c.rb + c.rb * c.rb);
+    EXPECT_NEAR(check_closed_and_volume(m), v, 1e-9 * v);  // positive: outward faces
+  }
+}
+
+TEST(ObjExport, SphereMeshIsClosedOutwardAndOnTheSurface) {
+  const Sphere s{{-3, 1, 2}, 0.7};
+  TriangleMesh m;
+  append_sphere_mesh(s, 16, 10, m);
+  for (const auto& v : m.vertices) EXPECT_NEAR((v - s.center).norm(), s.radius, 1e-12);
+  const double vol = check_closed_and_volume(m), exact = 4.0 / 3.0 * kPi * std::pow(s.radius, 3);
+  EXPECT_LT(vol, exact);
+  EXPECT_GT(vol, 0.9 * exact);
+}
+
+TEST(ObjExport, GroundMeshIsTheHeightField) {
+  ForestSpec spec;
+  spec.rough_ground = true;
+  spec.ground_roughness = 0.3;
+  const Forest f = generate_forest(spec, 9);
+  TriangleMesh m;
+  append_ground_mesh(f, 0.0, m);
+  const Ground& g = f.ground;
+  EXPECT_EQ(m.vertices.size(), static_cast<std::size_t>(g.nx) * g.ny);
+  EXPECT_EQ(m.triangles.size(), 2u * (g.nx - 1) * (g.ny - 1));
+  for (const auto& t : m.triangles) {
+    const Eigen::Vector3d a = m.vertices[t[0]], b = m.vertices[t[1]], c = m.vertices[t[2]];
+    // Same diagonal as Ground::height: the triangle's centroid lies on the surface.
+    const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+    ASSERT_NEAR(centroid.z(), g.height(centroid.x(), centroid.y()), 1e-12);
+    EXPECT_GT((b - a).cross(c - a).z(), 0.0);  // facing up
+  }
+  TriangleMesh flat;
+  append_ground_mesh(generate_forest(ForestSpec{}, 1), 5.0, flat);
+  ASSERT_EQ(flat.vertices.size(), 4u);
+  EXPECT_EQ(flat.vertices[0], Eigen::Vector3d(-5, -15, 0));
+  EXPECT_EQ(flat.vertices[2], Eigen::Vector3d(45, 15, 0));
+}
+
+TEST(ObjExport, FileParsesBack) {
+  ForestSpec spec;
+  spec.bush_density = 0.05;
+  const Forest f = generate_forest(spec, 4);
+  const auto path = (temp_dir("obj") / "scene.obj").string();
+  ObjOptions opt;
+  opt.cone_sides = 12;
+  write_obj(f, path, opt);
+  std::ifstream in(path);
+  ASSERT_TRUE(in.good());
+  std::size_t vertices = 0, faces = 0, trees = 0, bushes = 0, ground = 0;
+  std::string line;
+  bool indices_ok = true;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  for (const auto& l : lines) {
+    std::istringstream is(l);
+    std::string tag;
+    is >> tag;
+    if (tag == "v") {
+      double x, y, z;
+      EXPECT_TRUE(static_cast<bool>(is >> x >> y >> z)) << l;
+      ++vertices;
+    } else if (tag == "f") {
+      long a, b, c;
+      EXPECT_TRUE(static_cast<bool>(is >> a >> b >> c)) << l;
+      // Faces only refer to vertices already defined.
+      indices_ok = indices_ok && a >= 1 && b >= 1 && c >= 1 && a <= static_cast<long>(vertices) &&
+                   b <= static_cast<long>(vertices) && c <= static_cast<long>(vertices);
+      ++faces;
+    } else if (tag == "o") {
+      std::string name;
+      is >> name;
+      trees += name.rfind("tree_", 0) == 0;
+      bushes += name.rfind("bush_", 0) == 0;
+      ground += name == "ground";
+    }
+  }
+  EXPECT_TRUE(indices_ok);
+  EXPECT_EQ(trees, f.trees.size());
+  EXPECT_EQ(bushes, f.spheres.size());
+  ASSERT_GT(bushes, 0u);
+  EXPECT_EQ(ground, 1u);
+  const std::size_t sv = static_cast<std::size_t>(opt.sphere_slices) * (opt.sphere_stacks - 1) + 2;
+  EXPECT_EQ(vertices, f.cones.size() * (2 * 12 + 2) + f.spheres.size() * sv + 4);
+  EXPECT_EQ(faces, f.cones.size() * 4 * 12 + f.spheres.size() * 2 * opt.sphere_slices * (opt.sphere_stacks - 1) + 2);
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+}
+
+TEST(ObjExport, UnwritablePathNamesIt) {
+  const std::string path = "/nonexistent_rappids_dir/sub/scene.obj";
+  try {
+    write_obj(Forest{}, path);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  ObjOptions bad;
+  bad.cone_sides = 2;
+  EXPECT_THROW(write_obj(Forest{}, "/tmp/x.obj", bad), std::invalid_argument);
+}
+
+TEST(TopDownMap, ColoursWhereTheShapesAre) {
+  Forest f;
+  f.area_min = Eigen::Vector2d(0, -10);
+  f.area_max = Eigen::Vector2d(40, 10);
+  f.start = Eigen::Vector3d(0, 0, 1);
+  f.goal = Eigen::Vector3d(30, 0, 1);
+  f.cones.push_back(Cone{{10, 3, -0.5}, {10, 3, 12}, 0.3, 0.2});   // vertical trunk
+  f.cones.push_back(Cone{{10, 3.05, 2}, {13, 3.05, 2.5}, 0.05, 0.03});  // horizontal-ish branch along +x
+  f.trees.push_back(TreeInfo{0, {10, 3}, 0, 2});
+  f.spheres.push_back(Sphere{{20, -4, 0.3}, 0.6});
+  TopDownMapOptions opt;
+  opt.pixels_per_metre = 10;
+  opt.margin = 2;
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 1}, {15, 8, 1}, {30, 0, 1}};
+  const TopDownMap map = top_down_map(f, opt, path);
+  EXPECT_EQ(map.image.width, 440);
+  EXPECT_EQ(map.image.height, 240);
+  const auto colour_at = [&](double x, double y) {
+    const Eigen::Vector2d px = map.to_pixel({x, y});
+    return map.image.at(static_cast<int>(px.x()), static_cast<int>(px.y()));
+  };
+  EXPECT_EQ(colour_at(10.05, 3.05), MapColours::kTrunk);
+  EXPECT_EQ(colour_at(10.05, 3.45), MapColours::kGround);  // beyond the trunk radius 0.3
+  EXPECT_EQ(colour_at(12.0, 3.05), MapColours::kBranch);
+  EXPECT_EQ(colour_at(12.0, 3.25), MapColours::kGround);
+  EXPECT_EQ(colour_at(20.05, -4.05), MapColours::kBush);
+  EXPECT_EQ(colour_at(0.05, 0.05), MapColours::kStart);
+  EXPECT_EQ(colour_at(30.05, 0.05), MapColours::kGoal);
+  EXPECT_EQ(colour_at(31.5, 0.05), MapColours::kClearing);
+  EXPECT_EQ(colour_at(35.05, -5.05), MapColours::kGround);
+  EXPECT_EQ(colour_at(-1.5, -8.05), MapColours::kOutside);
+  EXPECT_EQ(colour_at(7.5, 4.0), MapColours::kPath);  // on the segment (0,0)-(15,8)
+  // Pixel mapping round trip, and the PNG is written.
+  const Eigen::Vector2d px = map.to_pixel(map.pixel_centre(17, 33));
+  EXPECT_NEAR(px.x(), 17.5, 1e-9);
+  EXPECT_NEAR(px.y(), 33.5, 1e-9);
+  const auto file = (temp_dir("map") / "map.png").string();
+  write_map_png(map, file);
+  std::ifstream in(file, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  std::filesystem::remove_all(std::filesystem::path(file).parent_path());
+  opt.pixels_per_metre = -1;
+  EXPECT_THROW(top_down_map(f, opt), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rappids

@@ -1,0 +1,173 @@
+#include "scenes/top_down_map.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "scenes/png_io.hpp"
+
+namespace rappids {
+namespace {
+
+std::uint8_t lerp(std::uint8_t a, std::uint8_t b, double t) {
+  return static_cast<std::uint8_t>(std::lround(a + (b - a) * std::clamp(t, 0.0, 1.0)));
+}
+
+/// Calls f(col, row) for the pixels whose centres lie in the world box [lo, hi].
+template <class F>
+void for_pixels_in(const TopDownMap& map, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, F&& f) {
+  const Eigen::Vector2d p0 = map.to_pixel({lo.x(), hi.y()}), p1 = map.to_pixel({hi.x(), lo.y()});
+  const auto index = [](double v, int n) { return static_cast<int>(std::clamp(v, -1.0, static_cast<double>(n))); };
+  const int c0 = std::max(0, index(std::ceil(p0.x() - 0.5), map.image.width));
+  const int c1 = std::min(map.image.width - 1, index(std::floor(p1.x() - 0.5), map.image.width));
+  const int r0 = std::max(0, index(std::ceil(p0.y() - 0.5), map.image.height));
+  const int r1 = std::min(map.image.height - 1, index(std::floor(p1.y() - 0.5), map.image.height));
+  for (int row = r0; row <= r1; ++row)
+    for (int col = c0; col <= c1; ++col) f(col, row);
+}
+
+/// Is q in the union over t in [0, 1] of the discs centred at a2 + t e with
+/// radius ra + t (rb - ra)? Minimises the convex |w - t e| - r(t) in closed form.
+bool in_cone_footprint(const Eigen::Vector2d& q, const Cone& c) {
+  const Eigen::Vector2d a2 = c.a.head<2>(), e = c.b.head<2>() - a2, w = q - a2;
+  const double dr = c.rb - c.ra;
+  const auto f = [&](double t) { return (w - t * e).norm() - (c.ra + t * dr); };
+  double best = std::min(f(0.0), f(1.0));
+  const double e2 = e.squaredNorm(), el = std::sqrt(e2);
+  if (el > std::abs(dr) && e2 > 0.0) {
+    const double tp = w.dot(e) / e2;
+    const double h = (w - tp * e).norm();
+    const double t = std::clamp(tp + dr * h / (el * std::sqrt(e2 - dr * dr)), 0.0, 1.0);
+    best = std::min(best, f(t));
+  }
+  return best <= 0.0;
+}
+
+void draw_cone(TopDownMap& map, const Cone& c, Rgb colour) {
+  const double r = std::max(c.ra, c.rb);
+  const Eigen::Vector2d lo = c.a.head<2>().cwiseMin(c.b.head<2>()).array() - r;
+  const Eigen::Vector2d hi = c.a.head<2>().cwiseMax(c.b.head<2>()).array() + r;
+  for_pixels_in(map, lo, hi, [&](int col, int row) {
+    if (in_cone_footprint(map.pixel_centre(col, row), c)) map.image.set(col, row, colour);
+  });
+}
+
+void draw_world_disc(TopDownMap& map, const Eigen::Vector2d& centre, double radius, Rgb colour) {
+  for_pixels_in(map, centre.array() - radius, centre.array() + radius, [&](int col, int row) {
+    if ((map.pixel_centre(col, row) - centre).norm() <= radius) map.image.set(col, row, colour);
+  });
+}
+
+}  // namespace
+
+RgbImage::RgbImage(int w, int h, Rgb fill) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3) {
+  for (std::size_t i = 0; i < rgb.size(); i += 3) {
+    rgb[i] = fill.r;
+    rgb[i + 1] = fill.g;
+    rgb[i + 2] = fill.b;
+  }
+}
+
+Rgb RgbImage::at(int col, int row) const {
+  const std::size_t i = (static_cast<std::size_t>(row) * width + col) * 3;
+  return {rgb[i], rgb[i + 1], rgb[i + 2]};
+}
+
+void RgbImage::set(int col, int row, Rgb c) {
+  const std::size_t i = (static_cast<std::size_t>(row) * width + col) * 3;
+  rgb[i] = c.r;
+  rgb[i + 1] = c.g;
+  rgb[i + 2] = c.b;
+}
+
+void TopDownMapOptions::validate() const {
+  auto bad = [](const char* f, double v) {
+    throw std::invalid_argument(std::string("TopDownMapOptions.") + f + " is invalid: " + std::to_string(v));
+  };
+  if (!(pixels_per_metre > 0.0) || !std::isfinite(pixels_per_metre)) bad("pixels_per_metre", pixels_per_metre);
+  if (!(margin >= 0.0) || !std::isfinite(margin)) bad("margin", margin);
+  if (!(clearing_radius >= 0.0) || !std::isfinite(clearing_radius)) bad("clearing_radius", clearing_radius);
+}
+
+TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
+                        const std::vector<Eigen::Vector3d>& path) {
+  options.validate();
+  const Eigen::Vector2d lo = forest.area_min.array() - options.margin;
+  const Eigen::Vector2d hi = forest.area_max.array() + options.margin;
+  const double ppm = options.pixels_per_metre;
+  const double w = std::ceil((hi.x() - lo.x()) * ppm), h = std::ceil((hi.y() - lo.y()) * ppm);
+  if (!(w >= 1.0 && h >= 1.0 && w * h <= 1e8))
+    throw std::invalid_argument("TopDownMapOptions.pixels_per_metre is invalid: " + std::to_string(ppm) +
+                                " (map would have " + std::to_string(w * h) + " pixels; need 1 to 1e8)");
+  TopDownMap map;
+  map.pixels_per_metre = ppm;
+  map.top_left = Eigen::Vector2d(lo.x(), hi.y());
+  map.image = RgbImage(static_cast<int>(w), static_cast<int>(h), MapColours::kOutside);
+
+  // Ground inside the area; rough ground shaded by height (darker = lower).
+  const Ground& g = forest.ground;
+  const double g_lo = g.min_height(), g_span = std::max(g.max_height() - g_lo, 1e-9);
+  for_pixels_in(map, forest.area_min, forest.area_max, [&](int col, int row) {
+    Rgb c = MapColours::kGround;
+    if (g.rough) {
+      const Eigen::Vector2d xy = map.pixel_centre(col, row);
+      const double t = 0.75 + 0.25 * (g.height(xy.x(), xy.y()) - g_lo) / g_span;
+      c = {lerp(0, c.r, t), lerp(0, c.g, t), lerp(0, c.b, t)};
+    }
+    map.image.set(col, row, c);
+  });
+  // Area outline, one pixel wide.
+  {
+    const Eigen::Vector2d p0 = map.to_pixel({forest.area_min.x(), forest.area_max.y()});
+    const Eigen::Vector2d p1 = map.to_pixel({forest.area_max.x(), forest.area_min.y()});
+    const int c0 = std::clamp(static_cast<int>(std::lround(p0.x())), 0, map.image.width - 1);
+    const int c1 = std::clamp(static_cast<int>(std::lround(p1.x())) - 1, 0, map.image.width - 1);
+    const int r0 = std::clamp(static_cast<int>(std::lround(p0.y())), 0, map.image.height - 1);
+    const int r1 = std::clamp(static_cast<int>(std::lround(p1.y())) - 1, 0, map.image.height - 1);
+    for (int col = c0; col <= c1; ++col) { map.image.set(col, r0, MapColours::kOutline); map.image.set(col, r1, MapColours::kOutline); }
+    for (int row = r0; row <= r1; ++row) { map.image.set(c0, row, MapColours::kOutline); map.image.set(c1, row, MapColours::kOutline); }
+  }
+  if (options.show_clearings && options.clearing_radius > 0.0) {
+    draw_world_disc(map, forest.start.head<2>(), options.clearing_radius, MapColours::kClearing);
+    draw_world_disc(map, forest.goal.head<2>(), options.clearing_radius, MapColours::kClearing);
+  }
+  for (const auto& s : forest.spheres) draw_world_disc(map, s.center.head<2>(), s.radius, MapColours::kBush);
+  // Branches under trunks: every cone that is not the first of its tree.
+  std::vector<bool> is_trunk(forest.cones.size(), false);
+  for (const auto& t : forest.trees)
+    if (t.cone_count > 0 && t.first_cone < is_trunk.size()) is_trunk[t.first_cone] = true;
+  for (std::size_t k = 0; k < forest.cones.size(); ++k)
+    if (!is_trunk[k]) draw_cone(map, forest.cones[k], MapColours::kBranch);
+  for (std::size_t k = 0; k < forest.cones.size(); ++k)
+    if (is_trunk[k]) draw_cone(map, forest.cones[k], MapColours::kTrunk);
+  if (!path.empty()) draw_path(map, path);
+  const double marker_px = std::max(3.0, 0.3 * ppm);  // markers on top of the path
+  draw_disc(map, forest.start.head<2>(), marker_px, MapColours::kStart);
+  draw_disc(map, forest.goal.head<2>(), marker_px, MapColours::kGoal);
+  return map;
+}
+
+void draw_disc(TopDownMap& map, const Eigen::Vector2d& xy, double radius_px, Rgb colour) {
+  draw_world_disc(map, xy, radius_px / map.pixels_per_metre, colour);
+}
+
+void draw_path(TopDownMap& map, const std::vector<Eigen::Vector3d>& path, Rgb colour, double width_px) {
+  const double r = 0.5 * std::max(width_px, 1.0) / map.pixels_per_metre;  // [m]
+  if (path.size() == 1) draw_world_disc(map, path[0].head<2>(), r, colour);
+  for (std::size_t k = 1; k < path.size(); ++k) {
+    const Eigen::Vector2d a = path[k - 1].head<2>(), b = path[k].head<2>();
+    const Eigen::Vector2d ab = b - a;
+    const double len2 = ab.squaredNorm();
+    for_pixels_in(map, a.cwiseMin(b).array() - r, a.cwiseMax(b).array() + r, [&](int col, int row) {
+      const Eigen::Vector2d q = map.pixel_centre(col, row);
+      const double t = len2 > 0.0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+      if ((a + t * ab - q).norm() <= r) map.image.set(col, row, colour);
+    });
+  }
+}
+
+void write_map_png(const TopDownMap& map, const std::string& path) {
+  write_png_rgb8(path, map.image.width, map.image.height, map.image.rgb.data());
+}
+
+}  // namespace rappids

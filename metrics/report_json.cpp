@@ -8,7 +8,7 @@ namespace {
 using nlohmann::json;
 using format_detail::json_number;
 
-json interval_json(const Interval& i) { return json::array({json_number(i.lo), json_number(i.hi)}); }
+json interval_json(const ConfidenceInterval& i) { return json::array({json_number(i.lo), json_number(i.hi)}); }
 
 json rate_json(const RateEstimate& r) {
   return json{{"k", r.k}, {"n", r.n}, {"rate", json_number(r.rate)}, {"ci95", interval_json(r.ci)}};

@@ -96,7 +96,7 @@ double quantile(std::span<const double> xs, double q) {
   return quantiles(xs, qs).front();
 }
 
-Interval wilson_interval(std::uint64_t k, std::uint64_t n, double z) {
+ConfidenceInterval wilson_interval(std::uint64_t k, std::uint64_t n, double z) {
   if (k > n) {
     throw std::invalid_argument("wilson_interval: k = " + std::to_string(k) + " exceeds n = " +
                                 std::to_string(n));
@@ -112,7 +112,7 @@ Interval wilson_interval(std::uint64_t k, std::uint64_t n, double z) {
   const double denom = nd + z2;
   const double centre = (kd + 0.5 * z2) / denom;
   const double half = z / denom * std::sqrt(kd * (nd - kd) / nd + 0.25 * z2);
-  Interval out{centre - half, centre + half};
+  ConfidenceInterval out{centre - half, centre + half};
   // The exact bounds at k = 0 and k = n are 0 and 1; rounding may overshoot.
   out.lo = std::clamp(k == 0 ? 0.0 : out.lo, 0.0, 1.0);
   out.hi = std::clamp(k == n ? 1.0 : out.hi, 0.0, 1.0);

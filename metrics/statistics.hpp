@@ -16,7 +16,7 @@ namespace rappids {
 inline constexpr double kZ95 = 1.959963984540054;
 
 /// A closed interval [lo, hi]; both NaN when undefined (e.g. no data).
-struct Interval {
+struct ConfidenceInterval {
   double lo = std::numeric_limits<double>::quiet_NaN();
   double hi = std::numeric_limits<double>::quiet_NaN();
 };
@@ -46,7 +46,7 @@ double quantile_sorted(std::span<const double> sorted, double q);
 /// n trials: centre (k + z^2/2) / (n + z^2), half-width
 /// z / (n + z^2) sqrt(k (n - k) / n + z^2 / 4), clamped to [0, 1].
 /// NaN interval for n = 0; throws std::invalid_argument for k > n or z <= 0.
-Interval wilson_interval(std::uint64_t k, std::uint64_t n, double z = kZ95);
+ConfidenceInterval wilson_interval(std::uint64_t k, std::uint64_t n, double z = kZ95);
 
 /// McNemar's exact test on paired binary outcomes.
 struct McNemarResult {
@@ -73,7 +73,7 @@ struct BootstrapOptions {
 struct BootstrapResult {
   std::uint64_t n = 0;  ///< number of pairs
   double estimate = std::numeric_limits<double>::quiet_NaN();  ///< mean(a_i - b_i)
-  Interval ci;          ///< percentile interval (type-7 quantiles of the B resampled means)
+  ConfidenceInterval ci;          ///< percentile interval (type-7 quantiles of the B resampled means)
 };
 
 /// Paired bootstrap percentile interval for the mean difference mean(a - b):

@@ -73,15 +73,6 @@ enum class Metric : std::uint64_t { kTimeToGoal = 1, kLatencyP50 = 2 };
 
 }  // namespace
 
-std::uint64_t fnv1a64(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char ch : s) {
-    h ^= ch;
-    h *= 0x100000001b3ULL;
-  }
-  return h;
-}
-
 void SummaryOptions::validate() const { bootstrap.validate(); }
 
 GroupSummary summarize_group(const std::vector<const EpisodeRecord*>& episodes) {

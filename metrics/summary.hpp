@@ -12,6 +12,8 @@
 #include "metrics/records.hpp"
 #include "metrics/statistics.hpp"
 
+#include "scenes/random.hpp"  // fnv1a64
+
 namespace rappids {
 
 /// k of n with its Wilson 95 % interval; rate is NaN when n = 0.
@@ -19,7 +21,7 @@ struct RateEstimate {
   std::uint64_t k = 0;
   std::uint64_t n = 0;
   double rate = std::numeric_limits<double>::quiet_NaN();
-  Interval ci;
+  ConfidenceInterval ci;
 };
 
 /// Descriptive statistics of a sample of per-episode values (NaN values skipped).
@@ -116,7 +118,5 @@ PairedComparison compare_paired(const std::vector<EpisodeRecord>& episodes, cons
 /// A baseline that does not occur in the records is an error.
 Summary summarize(const std::vector<EpisodeRecord>& episodes, const SummaryOptions& options = {});
 
-/// 64-bit FNV-1a of a string (portable, for seeding).
-std::uint64_t fnv1a64(std::string_view s);
 
 }  // namespace rappids

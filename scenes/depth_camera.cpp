@@ -1,6 +1,5 @@
 #include "scenes/depth_camera.hpp"
 
-#include <omp.h>
 #if defined(__SSE2__)
 #include <emmintrin.h>
 #endif
@@ -16,7 +15,8 @@
 namespace rappids {
 namespace {
 
-// A 4x4 pixel tile is one 16-ray packet (measured fastest; see bm_render.cpp).
+// A 4x4 pixel tile is one 16-ray packet: a square footprint keeps the
+// packet coherent (Embree traverses it together).
 constexpr int kTileW = 4;
 constexpr int kTileH = 4;
 static_assert(kTileW * kTileH == 16, "a tile is one 16-ray packet");

@@ -25,20 +25,20 @@ namespace {
 struct CheckOptions {
   std::vector<std::string> sources{"synthetic", "forest"};
   std::vector<std::string> tests{"timing", "budget", "conservativeness"};
-  int scenes_count = -1;         // -1: 200 synthetic, 40 forest
+  int scenes_count = -1;         // -1: 200 synthetic, 30 forest
   int forest_scenes_count = -1;  // overrides scenes_count for forests
   std::uint64_t seed = 1;
   int trajectories = 1000;       // conservativeness, per scene
   int timing_trajectories = 10000;
   std::string no_return = "free";
-  double fov_clearance = 0.0;
+  double fov_clearance = MonteCarloCheckConfig::default_collision().fov_clearance;  // 0.26 m
   bool vertical = false;
   std::string out = "out/check";
   std::string command_line;
 };
 
 constexpr int kDefaultSyntheticScenes = 200;
-constexpr int kDefaultForestScenes = 40;
+constexpr int kDefaultForestScenes = 30;
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -162,8 +162,11 @@ void run_check(const CheckOptions& o) {
 
   if (has("conservativeness")) {
     nlohmann::json results, configs;
-    summary << "\nconservativeness (truly free = in FOV and >= r from every observed point; [occlusion-aware])\n"
-            << "  source      max_pyr  pyramids  truly free  free->collision  share    [occl. share]  false free\n";
+    summary << "\nconservativeness: truly free = in the FOV (checker's usable area) and >= r from every observed point\n"
+            << "  A = share of truly free called in collision (the task's definition)\n"
+            << "  B = share of called in collision that are truly free (what the original code computes)\n"
+            << "  [ ] = the same with occlusion-aware truth (also >= r from the space observed points hide)\n"
+            << "  source      max_pyr  pyramids  truly free       A        B       [A]       [B]   false free\n";
     for (CheckSceneSource s : sources) {
       const MonteCarloCheckConfig c = config_for(s);
       const ConservativenessCheckResult r = run_conservativeness_check(s, c);
@@ -173,13 +176,14 @@ void run_check(const CheckOptions& o) {
         summary << "  " << to_string(s) << std::string(12 - std::string(to_string(s)).size(), ' ')
                 << (cap.max_pyramids < 0 ? std::string("    inf") : fmt("%7.0f", cap.max_pyramids))
                 << fmt("%10.1f", sample_stats(cap.pyramids).mean) << fmt("%12.0f", cap.points.truly_free)
-                << fmt("%17.0f", cap.points.free_called_collision)
-                << fmt("%7.2f %%", 100.0 * cap.points.share_of_free_called_collision())
-                << fmt("   [%6.2f %%]", 100.0 * cap.occlusion.share_of_free_called_collision())
-                << fmt("%12.0f", cap.points.false_free + cap.occlusion.false_free) << "\n";
+                << fmt("%8.2f %%", 100.0 * cap.points.share_of_free_called_collision())
+                << fmt("%7.2f %%", 100.0 * cap.points.share_of_called_collision_truly_free())
+                << fmt("%8.2f %%", 100.0 * cap.occlusion.share_of_free_called_collision())
+                << fmt("%8.2f %%", 100.0 * cap.occlusion.share_of_called_collision_truly_free())
+                << fmt("%10.0f", cap.points.false_free + cap.occlusion.false_free) << "\n";
       }
     }
-    summary << "  reference (original, synthetic): 7.3 % (1 pyramid), 5.3 % (5), 4.3 % (15)\n";
+    summary << "  reference (original code, synthetic, its definition B): 7.3 % (1 pyramid), 5.3 % (5), 4.3 % (15)\n";
     write("conservativeness", results, configs, {});
   }
   std::cout << summary.str();
@@ -198,7 +202,7 @@ void add_check_command(CLI::App& app, const std::string& command_line) {
       ->delimiter(',')
       ->capture_default_str();
   sub->add_option("--scenes-count", o->scenes_count,
-                  "scenes per source (default: 200 synthetic, 40 forest)")
+                  "scenes per source (default: 200 synthetic, 30 forest)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--forest-scenes-count", o->forest_scenes_count, "forest scenes (overrides --scenes-count)")
       ->check(CLI::PositiveNumber);

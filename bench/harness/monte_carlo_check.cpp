@@ -83,6 +83,7 @@ CollisionCheckerConfig MonteCarloCheckConfig::default_collision() {
   CollisionCheckerConfig c;
   c.planning_radius = 0.46;
   c.min_check_distance = 1.0;
+  c.fov_clearance = 0.26;  // the original's physical vehicle radius: 101 px at f = 386
   return c;
 }
 
@@ -209,17 +210,28 @@ DepthImageBruteForce::DepthImageBruteForce(const DepthImage& depth, const Pinhol
   }
   bw_ = (w_ + kBlock - 1) / kBlock;
   bh_ = (h_ + kBlock - 1) / kBlock;
-  block_occ_.assign(static_cast<std::size_t>(bw_) * bh_, kInf);
   sw_ = (w_ + kSuper - 1) / kSuper;
   sh_ = (h_ + kSuper - 1) / kSuper;
-  super_occ_.assign(static_cast<std::size_t>(sw_) * sh_, kInf);
+  const std::size_t nbk = static_cast<std::size_t>(bw_) * bh_, nsp = static_cast<std::size_t>(sw_) * sh_;
+  block_occ_.assign(nbk, kInf);
+  block_pt_min_.assign(nbk, kInf);
+  block_pt_max_.assign(nbk, -kInf);
+  super_occ_.assign(nsp, kInf);
+  super_pt_min_.assign(nsp, kInf);
+  super_pt_max_.assign(nsp, -kInf);
   for (int r = 0; r < h_; ++r)
     for (int c = 0; c < w_; ++c) {
-      const double o = occ_[static_cast<std::size_t>(r) * w_ + c];
-      double& bo = block_occ_[static_cast<std::size_t>(r / kBlock) * bw_ + c / kBlock];
-      bo = std::min(bo, o);
-      double& so = super_occ_[static_cast<std::size_t>(r / kSuper) * sw_ + c / kSuper];
-      so = std::min(so, o);
+      const std::size_t i = static_cast<std::size_t>(r) * w_ + c;
+      const std::size_t b = static_cast<std::size_t>(r / kBlock) * bw_ + c / kBlock;
+      const std::size_t s = static_cast<std::size_t>(r / kSuper) * sw_ + c / kSuper;
+      block_occ_[b] = std::min(block_occ_[b], occ_[i]);
+      super_occ_[s] = std::min(super_occ_[s], occ_[i]);
+      if (pt_[i] == pt_[i]) {
+        block_pt_min_[b] = std::min(block_pt_min_[b], pt_[i]);
+        block_pt_max_[b] = std::max(block_pt_max_[b], pt_[i]);
+        super_pt_min_[s] = std::min(super_pt_min_[s], pt_[i]);
+        super_pt_max_[s] = std::max(super_pt_max_[s], pt_[i]);
+      }
     }
 }
 
@@ -249,14 +261,22 @@ DepthImageBruteForce::BallHits DepthImageBruteForce::ball(const Eigen::Vector3d&
     if (c0 > c1 || r0 > r1) return hits;
   }
   const double cpp = p.squaredNorm() - R * R;
+  const double znear = pz - R;  // nor shallower than this
+  // Once an occluded ray is found only points matter, and a (super-)block
+  // can hold a point in the ball only if its point depths overlap (znear, zfar).
+  auto relevant = [&](double occ_min, double pt_min, double pt_max) {
+    return (!hits.occluded && occ_min < zfar) || (pt_min < zfar && pt_max > znear);
+  };
   for (int sy = r0 / kSuper; sy <= r1 / kSuper; ++sy) {
     for (int sx = c0 / kSuper; sx <= c1 / kSuper; ++sx) {
-      if (super_occ_[static_cast<std::size_t>(sy) * sw_ + sx] >= zfar) continue;
+      const std::size_t si = static_cast<std::size_t>(sy) * sw_ + sx;
+      if (!relevant(super_occ_[si], super_pt_min_[si], super_pt_max_[si])) continue;
       const int by0 = std::max(r0, sy * kSuper) / kBlock, by1 = std::min(r1, sy * kSuper + kSuper - 1) / kBlock;
       const int bx0 = std::max(c0, sx * kSuper) / kBlock, bx1 = std::min(c1, sx * kSuper + kSuper - 1) / kBlock;
       for (int by = by0; by <= by1; ++by) {
         for (int bx = bx0; bx <= bx1; ++bx) {
-          if (block_occ_[static_cast<std::size_t>(by) * bw_ + bx] >= zfar) continue;
+          const std::size_t bi = static_cast<std::size_t>(by) * bw_ + bx;
+          if (!relevant(block_occ_[bi], block_pt_min_[bi], block_pt_max_[bi])) continue;
           const int y0 = std::max(r0, by * kBlock), y1 = std::min(r1, by * kBlock + kBlock - 1);
           const int x0 = std::max(c0, bx * kBlock), x1 = std::min(c1, bx * kBlock + kBlock - 1);
           for (int y = y0; y <= y1; ++y) {
@@ -264,7 +284,9 @@ DepthImageBruteForce::BallHits DepthImageBruteForce::ball(const Eigen::Vector3d&
             const std::size_t row = static_cast<std::size_t>(y) * w_;
             for (int x = x0; x <= x1; ++x) {
               const double occ = occ_[row + x];
-              if (occ >= zfar) continue;
+              const double d = pt_[row + x];
+              const bool may_point = d < zfar && d > znear;  // false for NaN (no point)
+              if (!(may_point || (!hits.occluded && occ < zfar))) continue;
               // The ray z (a, b, 1) is inside the ball for z in (zn, zf):
               // k2 z^2 - 2 g z + |p|^2 - R^2 < 0.
               const double a = a_[static_cast<std::size_t>(x)];
@@ -274,10 +296,9 @@ DepthImageBruteForce::BallHits DepthImageBruteForce::ball(const Eigen::Vector3d&
               if (!(disc > 0.0)) continue;
               const double sq = std::sqrt(disc);
               const double zf = (g + sq) / k2;
-              if (!(occ < zf)) continue;
+              if (!(occ < zf)) continue;  // the point (d >= occ) is not in the ball either
               hits.occluded = true;
-              const double d = pt_[row + x];
-              if (d < zf && d > (g - sq) / k2) {  // false for NaN (no point)
+              if (may_point && d < zf && d > (g - sq) / k2) {
                 hits.point = true;
                 return hits;
               }
@@ -312,8 +333,9 @@ void DepthImageBruteForce::visit(const Trajectory& traj, double ta, double tb, d
 }
 
 DepthImageBruteForce::Verdict DepthImageBruteForce::classify(const Trajectory& traj, double radius, double m,
-                                                             double margin_px, double spacing) const {
-  if (!(radius > 0.0 && m > 0.0 && spacing > 0.0 && margin_px >= 0.0))
+                                                             double margin_u, double margin_v,
+                                                             double spacing) const {
+  if (!(radius > 0.0 && m > 0.0 && spacing > 0.0 && margin_u >= 0.0 && margin_v >= 0.0))
     throw std::invalid_argument("DepthImageBruteForce::classify: needs radius, min_check_distance, spacing > 0");
   Verdict v;
   const double T = traj.duration();
@@ -326,7 +348,7 @@ DepthImageBruteForce::Verdict DepthImageBruteForce::classify(const Trajectory& t
     const Eigen::Vector3d p = traj.position(T * k / nf);
     if (p.z() < m) continue;
     const double u = K_.fx * p.x() / p.z() + K_.cx, w = K_.fy * p.y() / p.z() + K_.cy;
-    if (!(u >= margin_px && u <= w_ - margin_px && w >= margin_px && w <= h_ - margin_px)) {
+    if (!(u >= margin_u && u <= w_ - margin_u && w >= margin_v && w <= h_ - margin_v)) {
       v.in_fov = false;
       break;
     }
@@ -472,8 +494,10 @@ BudgetCheckResult run_budget_check(CheckSceneSource source, const MonteCarloChec
     in.v0_C = state.v0_C;
     in.a0_C = state.a0_C;
     in.goal_C = Eigen::Vector3d(0.0, 0.0, 100.0);  // exploration direction z_C
+    // One candidate sequence per scene (as the original's seeded generator):
+    // a longer budget evaluates a longer prefix of the same candidates.
+    in.seed = derive_seed({config.seed, source_tag(source), idx, kPlannerSeed});
     for (std::size_t k = 0; k < nb; ++k) {
-      in.seed = derive_seed({config.seed, source_tag(source), idx, kPlannerSeed, k});
       const PlanResult res = planners[k]->plan(in);
       r.candidates[k].push_back(res.candidates);
       r.pyramids[k].push_back(res.pyramids_built);
@@ -523,10 +547,8 @@ ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, 
   const CollisionCheckerConfig& base = config.collision;
   // The checker keeps its pyramids this many pixels inside the image; the
   // brute force's field of view is the same area.
-  const double margin_px =
-      base.fov_clearance > 0.0
-          ? std::ceil(std::max(config.intrinsics.fx, config.intrinsics.fy) * base.fov_clearance / base.min_check_distance)
-          : 0.0;
+  const double margin_u = std::ceil(config.intrinsics.fx * base.fov_clearance / base.min_check_distance);
+  const double margin_v = std::ceil(config.intrinsics.fy * base.fov_clearance / base.min_check_distance);
   std::vector<PyramidCollisionChecker> checkers;
   for (int cap : config.max_pyramids) {
     CollisionCheckerConfig c = base;
@@ -553,7 +575,8 @@ ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, 
     verdicts.reserve(trajs.size());
     for (const Trajectory& t : trajs)
       verdicts.push_back(
-          brute.classify(t, base.planning_radius, base.min_check_distance, margin_px, config.brute_force_spacing));
+          brute.classify(t, base.planning_radius, base.min_check_distance, margin_u, margin_v,
+                         config.brute_force_spacing));
     for (std::size_t c = 0; c < checkers.size(); ++c) {
       PyramidCollisionChecker& checker = checkers[c];
       ConservativenessCapResult& cr = r.caps[c];

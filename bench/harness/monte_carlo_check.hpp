@@ -126,7 +126,9 @@ class DepthImageBruteForce {
   /// (an interval is skipped only if a ball of radius + half its length
   /// around its midpoint is clear, so points between samples are within
   /// spacing / 2 of a checked one):
-  ///   in_fov              every sample projects into [margin_px, W - margin_px] x [margin_px, H - margin_px];
+  ///   in_fov              every sample projects into [margin_u, W - margin_u] x [margin_v, H - margin_v]
+  ///                       (continuous pixel coordinates; the checker's usable area for fov_clearance c
+  ///                       is margin = ceil(f c / min_check_distance));
   ///   clear_of_points     no sample within `radius` of an observed point (the task's "truly free");
   ///   clear_of_occlusion  no sample within `radius` of an observed point or the space it occludes
   ///                       (the original code's ground truth, sampled densely).
@@ -137,8 +139,8 @@ class DepthImageBruteForce {
     bool free() const { return in_fov && clear_of_points; }
     bool free_occlusion_aware() const { return in_fov && clear_of_occlusion; }
   };
-  Verdict classify(const Trajectory& traj, double radius, double min_check_distance, double margin_px,
-                   double spacing = 0.01) const;
+  Verdict classify(const Trajectory& traj, double radius, double min_check_distance, double margin_u,
+                   double margin_v, double spacing = 0.01) const;
 
  private:
   static constexpr int kBlock = 8;    // pixels per block side
@@ -151,16 +153,20 @@ class DepthImageBruteForce {
   std::vector<double> a_, b_;        // (col + 0.5 - cx) / fx, (row + 0.5 - cy) / fy
   std::vector<double> occ_;          // z-depth where the pixel's occluded ray starts (+inf: never)
   std::vector<double> pt_;           // z-depth of the pixel's observed point (NaN: none)
-  std::vector<double> block_occ_;    // per block / super-block: minimum of occ_
-  std::vector<double> super_occ_;
+  // Per block / super-block: minimum of occ_, minimum and maximum of pt_
+  // (+inf / -inf without points).
+  std::vector<double> block_occ_, block_pt_min_, block_pt_max_;
+  std::vector<double> super_occ_, super_pt_min_, super_pt_max_;
 };
 
 /// Configuration of all three tests. Defaults reproduce the original
 /// benchmark at 640x480 (D435i intrinsics).
 struct MonteCarloCheckConfig {
   PinholeIntrinsics intrinsics;  ///< 640x480, f = 386 px
-  /// Planning radius 0.46 m and min check distance 1 m as the original;
-  /// no-return pixels free (sky); pyramids may reach the image border.
+  /// As the original: planning radius 0.46 m, min check distance 1 m, and
+  /// fov_clearance 0.26 m (its physical vehicle radius), so pyramids -- and
+  /// the brute force's field of view -- keep ceil(f 0.26 / 1) = 101 px from
+  /// the image border; no-return pixels free (sky).
   CollisionCheckerConfig collision = default_collision();
   CheckTrajectoryDistribution trajectories;
   SyntheticImageSpec synthetic;

@@ -99,6 +99,8 @@
 #include "planners/strategy_registry.hpp"
 #include "scenes/forest_spec.hpp"
 
+#include "scenes/random.hpp"  // fnv1a64
+
 namespace rappids {
 
 /// A family of forests times a range of seeds, fully resolved.
@@ -152,8 +154,6 @@ struct Suite {
   nlohmann::json to_json() const;
 };
 
-/// 64-bit FNV-1a of a string (stable across platforms and releases).
-std::uint64_t fnv1a64(std::string_view s);
 /// Whether `name` may name a suite, scene set or variant: [A-Za-z0-9][A-Za-z0-9_.+-]*
 /// (no '/', which separates the parts of episode keys).
 bool is_valid_suite_name(std::string_view name);

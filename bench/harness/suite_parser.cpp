@@ -20,6 +20,12 @@ using Opt = std::optional<YamlValue>;
 
 // --- typed scalars with range rules ----------------------------------------
 
+std::string format_number(double x) {
+  std::ostringstream os;
+  os << x;
+  return os.str();
+}
+
 using Rule = bool (*)(double);
 bool positive(double x) { return std::isfinite(x) && x > 0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0; }
@@ -146,7 +152,7 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
       m, "control_rate_hz", s.control_rate_hz, [](double x) { return x > 0 && x <= 1000; }, "must be in (0, 1000] [Hz]");
   if ((camera_rate || control_rate) && !(s.camera_rate_hz <= s.control_rate_hz))
     blame(camera_rate, control_rate).fail("camera_rate_hz must be <= control_rate_hz (" +
-                                          std::to_string(s.control_rate_hz) + ")");
+                                          format_number(s.control_rate_hz) + ")");
   if (control_rate) c.vehicle.control_dt_s = 1.0 / s.control_rate_hz;
   read_number(
       m, "camera_latency_s", s.camera_latency_s, [](double x) { return x >= 0 && x < 1; }, "must be in [0, 1) [s]");
@@ -249,7 +255,7 @@ VariantSpec parse_variant(const YamlValue& v, const StrategyRegistry& registry) 
   }
   if (v.kind() != YamlKind::kMap)
     v.fail(std::string("must be a predefined variant name or a variant definition (a mapping), not ") +
-           describe(v.kind()));
+           yaml_kind_name(v.kind()));
   const YamlMap m(v, {"name", "base", "sampler", "sampler_params", "utility", "utility_params", "acceleration", "yaw",
                       "velocity_check", "v_max", "thrust_adaptation"});
   const YamlValue name_v = m.require("name");

@@ -39,7 +39,7 @@ std::string one_line(std::string s) {
 
 }  // namespace
 
-const char* describe(YamlKind kind) {
+const char* yaml_kind_name(YamlKind kind) {
   switch (kind) {
     case YamlKind::kNull: return "null";
     case YamlKind::kBool: return "a boolean";
@@ -83,14 +83,14 @@ void YamlValue::fail(const std::string& problem) const {
 }
 
 void YamlValue::wrong_kind(const char* expected) const {
-  fail(std::string("must be ") + expected + ", not " + describe(kind()));
+  fail(std::string("must be ") + expected + ", not " + yaml_kind_name(kind()));
 }
 
 std::string YamlValue::as_string() const {
   const YamlKind k = kind();
   if (k == YamlKind::kString) return node_.Scalar();
   if (k == YamlKind::kInteger || k == YamlKind::kFloat || k == YamlKind::kBool)
-    fail(std::string("must be a string, not ") + describe(k) + " (quote it to use it as text)");
+    fail(std::string("must be a string, not ") + yaml_kind_name(k) + " (quote it to use it as text)");
   wrong_kind("a string");
 }
 
@@ -184,13 +184,13 @@ YamlMap::YamlMap(const YamlValue& value) : YamlMap(value, {}) {}
 
 YamlMap::YamlMap(const YamlValue& value, std::vector<std::string> known_keys)
     : self_(value), known_(std::move(known_keys)) {
-  if (value.kind() != YamlKind::kMap) value.fail(std::string("must be a mapping, not ") + describe(value.kind()));
+  if (value.kind() != YamlKind::kMap) value.fail(std::string("must be a mapping, not ") + yaml_kind_name(value.kind()));
   std::set<std::string> seen;
   const YAML::Node& n = value.node();
   for (auto it = n.begin(); it != n.end(); ++it) {
     if (!it->first.IsScalar()) {
       const YamlValue key = value.child(it->first, value.path());
-      key.fail("mapping keys must be plain names, not " + std::string(describe(key.kind())));
+      key.fail("mapping keys must be plain names, not " + std::string(yaml_kind_name(key.kind())));
     }
     const std::string k = it->first.Scalar();
     const YamlValue key_at = value.child(it->first, child_path(k));

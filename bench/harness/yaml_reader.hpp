@@ -26,7 +26,7 @@ namespace rappids {
 /// The core-schema type of a YAML value.
 enum class YamlKind { kNull, kBool, kInteger, kFloat, kString, kMap, kSequence };
 /// "null", "a boolean", "an integer", "a number", "a string", "a mapping", "a list".
-const char* describe(YamlKind kind);
+const char* yaml_kind_name(YamlKind kind);
 
 class YamlValue {
  public:

@@ -2,7 +2,8 @@
 # RAPPIDS, the paper's planner and four one-change ablations of the paper's
 # planner, in sparse, medium and dense forests, the paper's experiment
 # (30 m to the goal, D435i at 640x480 with stereo-like noise).
-# Format: bench/harness/suite.hpp.
+# 144 episodes; measured ~3.1 s of CPU each, ~450 s in all (about 4 min on
+# two free cores). Format: bench/harness/suite.hpp.
 suite: default
 description: "rappids vs paper and four paper-minus-one ablations; densities 0.05/0.1/0.2; 8 seeds; 30 m goal; 640x480 stereo noise"
 seed: 1

@@ -24,7 +24,7 @@ TEST(Wilson, KnownValues) {
   struct Case { std::uint64_t k, n; double lo, hi; };
   for (const Case& c : {Case{0, 10, 0.0, 0.2775}, Case{5, 10, 0.2366, 0.7634}, Case{81, 263, 0.2553, 0.3662},
                         Case{10, 10, 0.7225, 1.0}}) {
-    const Interval i = wilson_interval(c.k, c.n);
+    const ConfidenceInterval i = wilson_interval(c.k, c.n);
     EXPECT_NEAR(i.lo, c.lo, 1e-4) << c.k << "/" << c.n;
     EXPECT_NEAR(i.hi, c.hi, 1e-4) << c.k << "/" << c.n;
   }
@@ -33,19 +33,19 @@ TEST(Wilson, KnownValues) {
 TEST(Wilson, InvariantsAndEdges) {
   for (std::uint64_t n : {1u, 2u, 7u, 50u, 1000u}) {
     for (std::uint64_t k = 0; k <= n; k += (n > 50 ? 37 : 1)) {
-      const Interval i = wilson_interval(k, n);
+      const ConfidenceInterval i = wilson_interval(k, n);
       const double p = static_cast<double>(k) / static_cast<double>(n);
       EXPECT_LE(0.0, i.lo);
       EXPECT_LE(i.lo, p);
       EXPECT_LE(p, i.hi);
       EXPECT_LE(i.hi, 1.0);
       // Symmetry: the interval of n - k is the mirror image.
-      const Interval m = wilson_interval(n - k, n);
+      const ConfidenceInterval m = wilson_interval(n - k, n);
       EXPECT_NEAR(i.lo, 1.0 - m.hi, 1e-12);
       EXPECT_NEAR(i.hi, 1.0 - m.lo, 1e-12);
     }
   }
-  const Interval none = wilson_interval(0, 0);
+  const ConfidenceInterval none = wilson_interval(0, 0);
   EXPECT_TRUE(std::isnan(none.lo) && std::isnan(none.hi));
   EXPECT_THROW(wilson_interval(3, 2), std::invalid_argument);
   EXPECT_THROW(wilson_interval(1, 2, 0.0), std::invalid_argument);

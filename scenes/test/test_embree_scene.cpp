@@ -6,6 +6,10 @@
 #include <cmath>
 #include <vector>
 
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
+
 #include "scenes/embree_scene.hpp"
 #include "scenes/forest_generator.hpp"
 #include "scenes/random.hpp"
@@ -204,6 +208,20 @@ TEST(EmbreeScene, EveryKernelIsaGivesBitIdenticalHits) {
   for (float t : results[0]) finite += std::isfinite(t);
   EXPECT_GT(finite, 2000);
 }
+
+#if defined(__SSE__) || defined(__x86_64__)
+TEST(EmbreeScene, ScopedFlushDenormalsSetsAndRestoresModes) {
+  const unsigned before = _mm_getcsr();
+  {
+    ScopedFlushDenormals ftz;
+    EXPECT_EQ(_mm_getcsr() & 0x8040u, 0x8040u);  // FTZ and DAZ on
+    volatile float tiny = 1e-38f;
+    volatile float product = tiny * 1e-3f;  // a denormal result is flushed to 0
+    EXPECT_EQ(product, 0.0f);
+  }
+  EXPECT_EQ(_mm_getcsr(), before);
+}
+#endif
 
 }  // namespace
 }  // namespace rappids

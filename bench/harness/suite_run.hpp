@@ -1,0 +1,53 @@
+#pragma once
+// Running a suite into a directory, rebuilding its reports, merging shards.
+//
+// A run directory holds:
+//   run.json         the resolved suite, the shard, and provenance
+//   episodes.jsonl   one EpisodeRecord per line (with its frames), appended
+//                    whole as each episode ends; sorted by key once the
+//                    shard is complete
+//   frames.csv.gz    every frame of every episode (pandas.read_csv reads it)
+//   summary.json, summary.csv, tables.md, tables.tex   (metrics/report.hpp)
+// Records are deterministic except the measured timings (planner latency);
+// deterministic_view() strips those for comparisons.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/harness/batch_runner.hpp"
+#include "bench/harness/suite.hpp"
+#include "planners/strategy_registry.hpp"
+
+namespace rappids {
+
+struct RunOptions {
+  std::filesystem::path out_dir;  ///< required
+  int threads = 0;                ///< 0 = all cores
+  bool resume = false;
+  ShardSpec shard;
+  bool progress = true;
+  std::string command_line;       ///< for provenance
+};
+
+/// Runs the shard's episodes of `suite` (resuming if asked), then writes the
+/// reports. Throws before running anything if the directory belongs to a
+/// different suite or shard.
+BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const RunOptions& options);
+
+/// Rebuilds frames.csv.gz, summary.*, tables.* of a run directory from its
+/// episodes.jsonl and run.json alone.
+void write_run_reports(const std::filesystem::path& dir);
+
+/// Merges shard directories of one suite into `out_dir`: the union of their
+/// records, sorted by key, with reports; identical to an unsharded run's
+/// records (up to timings). Throws if the shards ran different suites,
+/// overlap with different records, or leave episodes missing.
+void merge_runs(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& shard_dirs,
+                const std::string& command_line);
+
+/// An episode record without its measured timings.
+nlohmann::json deterministic_view(nlohmann::json record);
+
+}  // namespace rappids

@@ -54,6 +54,8 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"thrust_adaptation", to_string(c.vehicle.adaptation.mode)},
         {"battery_capacity_Ah", c.vehicle.battery.capacity_Ah},
         {"battery_initial_soc", c.vehicle.battery.initial_soc},
+        {"battery_internal_resistance_ohm", c.vehicle.battery.internal_resistance_ohm},
+        {"battery_auxiliary_power_W", c.vehicle.battery.auxiliary_power_W},
         {"physics_dt_s", c.vehicle.physics_dt_s},
         {"control_dt_s", c.vehicle.control_dt_s}}},
       {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
@@ -80,7 +82,9 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"stop_planning_radius_m", s.stop_planning_radius_m},
         {"goal_tolerance_m", s.goal_tolerance_m},
         {"goal_speed_mps", s.goal_speed_mps},
-        {"min_tail_time_s", s.min_tail_time_s}}}};
+        {"min_tail_time_s", s.min_tail_time_s},
+        {"bounds_margin_m", s.bounds_margin_m},
+        {"record_frames", s.record_frames}}}};
 }
 
 }  // namespace rappids

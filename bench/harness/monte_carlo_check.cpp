@@ -625,6 +625,14 @@ nlohmann::json to_json(const ConservativenessCheckResult& r) {
                     {"occlusion", to_json(c.occlusion)}});
   }
   j["caps"] = caps;
+  j["definitions"] = {
+      {"points", "truly free: every sample beyond min_check_distance (<= brute_force_spacing apart) in the "
+                 "checker's usable FOV and >= planning_radius from every observed depth point"},
+      {"occlusion", "as points, and also >= planning_radius from the rays each observed point occludes"},
+      {"share_of_free_called_collision", "free_called_collision / truly_free"},
+      {"share_of_called_collision_truly_free",
+       "free_called_collision / (free_called_collision + collision_called_collision), the original's metric"},
+      {"false_free", "called free by the checker but not truly free (must be 0)"}};
   j["false_free_total"] = false_free;
   j["false_free_occlusion_total"] = false_free_occ;
   nlohmann::json ex = nlohmann::json::array();

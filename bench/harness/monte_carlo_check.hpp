@@ -113,8 +113,9 @@ class DepthImageBruteForce {
   DepthImageBruteForce(const DepthImage& depth, const PinholeIntrinsics& K, NoReturnPolicy policy);
 
   /// Whether some observed point lies strictly within `radius` of p_C, and
-  /// whether some occluded ray (from its pixel's point on) does. Requires
-  /// p_C.z() > radius (the ball in front of the camera).
+  /// whether some occluded ray (from its pixel's point on) does. Only the
+  /// pixels whose centre ray can meet the ball are visited (all of them if
+  /// p_C.z() <= radius).
   struct BallHits {
     bool point = false;
     bool occluded = false;

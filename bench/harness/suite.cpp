@@ -146,12 +146,7 @@ void Suite::validate(const StrategyRegistry& registry) const {
 nlohmann::json Suite::to_json() const {
   nlohmann::json sets = nlohmann::json::array();
   for (const SuiteSceneSet& s : scene_sets) {
-    nlohmann::json config = rappids::to_json(s.base);
-    // Fields config_json does not (yet) write.
-    config["settings"]["bounds_margin_m"] = s.base.settings.bounds_margin_m;
-    config["settings"]["record_frames"] = s.base.settings.record_frames;
-    config["vehicle"]["battery_internal_resistance_ohm"] = s.base.vehicle.battery.internal_resistance_ohm;
-    config["vehicle"]["battery_auxiliary_power_W"] = s.base.vehicle.battery.auxiliary_power_W;
+    const nlohmann::json config = rappids::to_json(s.base);
     sets.push_back({{"name", s.name},
                     {"family", s.family},
                     {"first_seed", s.first_seed},

@@ -139,13 +139,12 @@ LatencySummary summarize_latency(std::span<const FrameRecord> frames) {
   }
   LatencySummary s;
   if (lat.empty()) return s;
-  const double qs[] = {0.5, 0.9, 0.99, 1.0};
-  const auto q = quantiles(lat, qs);
-  s.p50 = q[0];
-  s.p90 = q[1];
-  s.p99 = q[2];
-  s.max = q[3];
-  s.mean = mean(lat);
+  const TailSummary t = tail_summary(lat);
+  s.p50 = t.p50;
+  s.p90 = t.p90;
+  s.p99 = t.p99;
+  s.max = t.max;
+  s.mean = t.mean;
   return s;
 }
 

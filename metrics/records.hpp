@@ -7,7 +7,6 @@
 // and null in JSON.
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <span>
 #include <string>
@@ -152,24 +151,6 @@ void from_json(const nlohmann::json& j, EpisodeRecord& episode);
 
 /// One JSON-lines line (compact JSON + '\n'); same record -> same bytes.
 std::string to_json_line(const EpisodeRecord& episode, FramesInJson frames = FramesInJson::kInclude);
-
-/// Appends episodes to a JSON-lines file, one line per episode, flushed after
-/// every line so that a crash loses at most the line being written.
-class JsonLinesWriter {
- public:
-  enum class Mode { kTruncate, kAppend };
-  /// Throws std::runtime_error naming the path if it cannot be opened.
-  explicit JsonLinesWriter(const std::filesystem::path& path, Mode mode = Mode::kTruncate,
-                           FramesInJson frames = FramesInJson::kInclude);
-  /// Throws std::runtime_error if the write fails.
-  void write(const EpisodeRecord& episode);
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-  FramesInJson frames_;
-  std::ofstream out_;
-};
 
 /// Reads a JSON-lines file of episodes (blank lines skipped). Errors name
 /// the file and the 1-based line number.

@@ -239,19 +239,6 @@ std::string to_json_line(const EpisodeRecord& episode, FramesInJson frames) {
   return line;
 }
 
-JsonLinesWriter::JsonLinesWriter(const std::filesystem::path& path, Mode mode, FramesInJson frames)
-    : path_(path), frames_(frames) {
-  out_.open(path, std::ios::binary | (mode == Mode::kAppend ? std::ios::app : std::ios::trunc));
-  if (!out_) throw std::runtime_error("JsonLinesWriter: cannot open '" + path.string() + "' for writing");
-}
-
-void JsonLinesWriter::write(const EpisodeRecord& episode) {
-  const std::string line = to_json_line(episode, frames_);
-  out_.write(line.data(), static_cast<std::streamsize>(line.size()));
-  out_.flush();
-  if (!out_) throw std::runtime_error("JsonLinesWriter: write to '" + path_.string() + "' failed");
-}
-
 std::vector<EpisodeRecord> read_json_lines(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("read_json_lines: cannot open '" + path.string() + "'");

@@ -187,4 +187,10 @@ BootstrapResult paired_bootstrap_mean_diff(std::span<const double> a, std::span<
   return r;
 }
 
+TailSummary tail_summary(std::span<const double> xs) {
+  const double qs[] = {0.5, 0.9, 0.99, 1.0};
+  const auto q = quantiles(xs, qs);
+  return {q[0], q[1], q[2], q[3], mean(xs)};
+}
+
 }  // namespace rappids

@@ -39,6 +39,13 @@ double quantile(std::span<const double> xs, double q);
 /// Several quantiles of one sample (sorted once); same rules as quantile().
 std::vector<double> quantiles(std::span<const double> xs, std::span<const double> qs);
 
+/// The tail summary the reports use for latencies and counts: p50, p90,
+/// p99, max and mean of a non-empty sample.
+struct TailSummary {
+  double p50, p90, p99, max, mean;
+};
+TailSummary tail_summary(std::span<const double> xs);
+
 /// Type-7 quantile of an already ascending-sorted, NaN-free sample.
 double quantile_sorted(std::span<const double> sorted, double q);
 

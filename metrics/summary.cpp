@@ -39,13 +39,12 @@ QuantileStats quantile_stats(const std::vector<double>& xs) {
   QuantileStats s;
   s.n = xs.size();
   if (xs.empty()) return s;
-  const double qs[] = {0.5, 0.9, 0.99, 1.0};
-  const auto q = quantiles(xs, qs);
-  s.p50 = q[0];
-  s.p90 = q[1];
-  s.p99 = q[2];
-  s.max = q[3];
-  s.mean = mean(xs);
+  const TailSummary t = tail_summary(xs);
+  s.p50 = t.p50;
+  s.p90 = t.p90;
+  s.p99 = t.p99;
+  s.max = t.max;
+  s.mean = t.mean;
   return s;
 }
 

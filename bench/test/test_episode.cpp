@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "bench/harness/episode.hpp"
+#include "bench/harness/suite_run.hpp"
 #include "bench/harness/variant.hpp"
 #include "metrics/records.hpp"
 #include "scenes/forest_generator.hpp"
@@ -91,15 +92,7 @@ TEST(Episode, OpenFieldFlightReachesTheGoalLikeThePaper) {
 }
 
 /// The record with its measured timings removed (they are not deterministic).
-nlohmann::json deterministic_part(const EpisodeRecord& r) {
-  nlohmann::json j = to_json(r);
-  j.erase("latency_cpu_s");
-  for (auto& f : j["frames"]) {
-    f.erase("latency_cpu_s");
-    f.erase("latency_wall_s");
-  }
-  return j;
-}
+nlohmann::json deterministic_part(const EpisodeRecord& r) { return deterministic_view(to_json(r)); }
 
 TEST(Episode, SameSeedSameRecords) {
   ForestSpec spec = ForestSpec::preset("medium");
@@ -135,8 +128,12 @@ TEST(Variant, PredefinedVariantsDifferInExactlyOneChange) {
   };
   EXPECT_EQ(differences(rappids, paper_variant()), 6);
   for (const auto& v : all) {
-    if (v.name.rfind("rappids+", 0) == 0) EXPECT_EQ(differences(v, rappids), 1) << v.name;
-    if (v.name.rfind("paper-", 0) == 0) EXPECT_EQ(differences(v, paper_variant()), 1) << v.name;
+    if (v.name.rfind("rappids+", 0) == 0) {
+      EXPECT_EQ(differences(v, rappids), 1) << v.name;
+    }
+    if (v.name.rfind("paper-", 0) == 0) {
+      EXPECT_EQ(differences(v, paper_variant()), 1) << v.name;
+    }
   }
   EXPECT_THROW(predefined_variant("nope"), std::invalid_argument);
 }

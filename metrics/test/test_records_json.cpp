@@ -289,13 +289,12 @@ TEST(Records, JsonLinesFile) {
     eps.push_back(e);
   }
   {
-    JsonLinesWriter w(path);
-    w.write(eps[0]);
-    w.write(eps[1]);
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << to_json_line(eps[0]) << to_json_line(eps[1]);
   }
   {
-    JsonLinesWriter w(path, JsonLinesWriter::Mode::kAppend);
-    w.write(eps[2]);
+    std::ofstream out(path, std::ios::binary | std::ios::app);
+    out << to_json_line(eps[2]);
   }
   const auto back = read_json_lines(path);
   ASSERT_EQ(back.size(), 3u);
@@ -312,7 +311,6 @@ TEST(Records, JsonLinesFile) {
   }
   std::filesystem::remove(path);
   EXPECT_THROW(read_json_lines(path), std::runtime_error);
-  EXPECT_THROW(JsonLinesWriter(std::filesystem::path("/nonexistent-dir/x.jsonl")), std::runtime_error);
 }
 
 }  // namespace

@@ -28,3 +28,6 @@ endif()
 # whose path they get from RAPPIDS_BINARY_DIR).
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
                      LIBS rappids_harness)
+
+# The nightly regression comparator's own tests (Python standard library only).
+add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)

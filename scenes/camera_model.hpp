@@ -39,6 +39,20 @@ struct PinholeIntrinsics {
     if (!(max_range > min_range)) bad("max_range", max_range);
   }
 
+  /// The same camera (same field of view) at another resolution: fx, cx
+  /// scale with the width, fy, cy with the height.
+  PinholeIntrinsics resized(int new_width, int new_height) const {
+    PinholeIntrinsics k = *this;
+    const double sx = static_cast<double>(new_width) / width, sy = static_cast<double>(new_height) / height;
+    k.width = new_width;
+    k.height = new_height;
+    k.fx *= sx;
+    k.cx *= sx;
+    k.fy *= sy;
+    k.cy *= sy;
+    return k;
+  }
+
   /// Point in C at z-depth `depth` seen through pixel coordinates (u, v)
   /// (continuous; pixel centres are at integer + 0.5).
   Eigen::Vector3d back_project(double u, double v, double depth) const {

@@ -303,8 +303,7 @@ class EpisodeLoop {
       utility_sum_ += r.utility;
       ++utility_n_;
     } else if (!tracking_active(t)) {
-      ++rec_.frames_without_trajectory;
-      if (tracked_) hold_W_ = tracked_->body_W.position(tracked_->body_W.duration());
+      ++rec_.frames_without_trajectory;  // holding the last end point (or the start) at rest
     }
   }
 

@@ -26,15 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-PinholeIntrinsics small_camera() {
-  PinholeIntrinsics K;
-  K.width = 80;
-  K.height = 60;
-  K.fx = K.fy = 48.25;
-  K.cx = 40.0;
-  K.cy = 30.0;
-  return K;
-}
+/// The D435i's field of view at 80x60.
+PinholeIntrinsics small_camera() { return PinholeIntrinsics{}.resized(80, 60); }
 
 TEST(SyntheticImage, VerticalStripHasTheDocumentedWidth) {
   const PinholeIntrinsics K;

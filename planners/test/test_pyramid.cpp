@@ -15,15 +15,8 @@ using testing::paint_box;
 using testing::pyramid_clearance;
 using testing::to_mm;
 
-PinholeIntrinsics small_camera() {
-  PinholeIntrinsics K;
-  K.width = 160;
-  K.height = 120;
-  K.fx = K.fy = 96.5;
-  K.cx = 80.0;
-  K.cy = 60.0;
-  return K;
-}
+/// The D435i's field of view at 160x120.
+PinholeIntrinsics small_camera() { return PinholeIntrinsics{}.resized(160, 120); }
 
 TEST(Pyramid, ContainsMatchesPixelBoundsAndBase) {
   const PinholeIntrinsics K;

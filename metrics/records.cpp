@@ -139,12 +139,7 @@ LatencySummary summarize_latency(std::span<const FrameRecord> frames) {
   }
   LatencySummary s;
   if (lat.empty()) return s;
-  const TailSummary t = tail_summary(lat);
-  s.p50 = t.p50;
-  s.p90 = t.p90;
-  s.p99 = t.p99;
-  s.max = t.max;
-  s.mean = t.mean;
+  assign_tail(s, tail_summary(lat));
   return s;
 }
 

@@ -45,6 +45,15 @@ struct TailSummary {
   double p50, p90, p99, max, mean;
 };
 TailSummary tail_summary(std::span<const double> xs);
+/// Copies a tail summary into any struct with the same five fields.
+template <class Dst>
+void assign_tail(Dst& dst, const TailSummary& t) {
+  dst.p50 = t.p50;
+  dst.p90 = t.p90;
+  dst.p99 = t.p99;
+  dst.max = t.max;
+  dst.mean = t.mean;
+}
 
 /// Type-7 quantile of an already ascending-sorted, NaN-free sample.
 double quantile_sorted(std::span<const double> sorted, double q);

@@ -39,12 +39,7 @@ QuantileStats quantile_stats(const std::vector<double>& xs) {
   QuantileStats s;
   s.n = xs.size();
   if (xs.empty()) return s;
-  const TailSummary t = tail_summary(xs);
-  s.p50 = t.p50;
-  s.p90 = t.p90;
-  s.p99 = t.p99;
-  s.max = t.max;
-  s.mean = t.mean;
+  assign_tail(s, tail_summary(xs));
   return s;
 }
 

@@ -2,14 +2,12 @@
 // flight line (or along poses from a CSV file), as 16-bit PNGs in mm with
 // false-colour previews and a render.json record (poses, camera, timing,
 // provenance).
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -25,7 +23,7 @@
 
 #include "bench/cli/commands.hpp"
 #include "bench/cli/scene_options.hpp"
-#include "rappids_build_info.hpp"
+#include "bench/harness/provenance.hpp"
 #include "scenes/depth_camera.hpp"
 #include "scenes/embree_scene.hpp"
 #include "scenes/forest_generator.hpp"
@@ -47,6 +45,7 @@ struct RenderOptions {
   std::uint64_t noise_seed = 1;  ///< frame i's noise seed = derive_seed({noise_seed, i})
   std::string out = "out/render";
   bool no_preview = false;
+  std::string command_line;      ///< for provenance
 };
 
 /// A body pose: position [m] and yaw [rad] (level flight: no pitch, no roll).
@@ -146,21 +145,6 @@ void write_preview(const std::string& path, const DepthImage& img, const Pinhole
   write_png_rgb8(path, img.width, img.height, rgb.data());
 }
 
-std::string host_name() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof(buf) - 1) != 0) return "unknown";
-  return buf;
-}
-
-std::string utc_now_iso8601() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
 nlohmann::json vec3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
 
 nlohmann::json matrix4(const Eigen::Isometry3d& X) {
@@ -168,18 +152,6 @@ nlohmann::json matrix4(const Eigen::Isometry3d& X) {
   // (+ 0.0 turns -0.0 into 0.0 for readability)
   for (int r = 0; r < 4; ++r) rows.push_back({X(r, 0) + 0.0, X(r, 1) + 0.0, X(r, 2) + 0.0, X(r, 3) + 0.0});
   return rows;
-}
-
-void write_text_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw std::runtime_error("cannot open '" + path.string() + "' for writing");
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("error writing '" + path.string() + "'");
-  }
-  fs::rename(tmp, path);
 }
 
 std::string frame_name(std::size_t i, const char* suffix) {
@@ -280,16 +252,11 @@ void run_render(const RenderOptions& o) {
                  {"render_ms_median", sorted[sorted.size() / 2]},
                  {"render_ms_min", sorted.front()},
                  {"render_ms_max", sorted.back()}};
-  j["provenance"] = {{"git_commit", build_info::kGitCommit},
-                     {"compiler", build_info::kCompiler},
-                     {"compiler_flags", build_info::kCompilerFlags},
-                     {"build_type", build_info::kBuildType},
-                     {"embree_version", device.embree_version()},
-                     {"embree_config", device.config()},
-                     {"cone_kernel_isa", scene.kernel_isa()},
-                     {"host", host_name()},
-                     {"time_utc", utc_now_iso8601()}};
-  write_text_file(dir / "render.json", j.dump(2) + "\n");
+  j["provenance"] = provenance(o.command_line);
+  j["provenance"]["embree_version"] = device.embree_version();
+  j["provenance"]["embree_config"] = device.config();
+  j["provenance"]["cone_kernel_isa"] = scene.kernel_isa();
+  write_text_file_atomic((dir / "render.json").string(), j.dump(2) + "\n");
   std::cout << "render: " << poses.size() << " frames of " << o.scene.family << " seed " << o.scene.seed << " ("
             << forest.trees.size() << " trees), median " << sorted[sorted.size() / 2] << " ms/frame -> "
             << dir.string() << "\n";
@@ -297,7 +264,7 @@ void run_render(const RenderOptions& o) {
 
 }  // namespace
 
-void add_render_command(CLI::App& app) {
+void add_render_command(CLI::App& app, const std::string& command_line) {
   auto opts = std::make_shared<RenderOptions>();
   auto* sub = app.add_subcommand(
       "render", "Render depth images (16-bit PNG, z-depth in mm) of one scene; write DIR/depth_NNNN.png, "
@@ -315,7 +282,10 @@ void add_render_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
   sub->add_flag("--no-preview", opts->no_preview, "Do not write the false-colour depth_NNNN_preview.png files");
-  sub->callback([opts] { run_render(*opts); });
+  sub->callback([opts, &command_line] {
+    opts->command_line = command_line;
+    run_render(*opts);
+  });
 }
 
 }  // namespace rappids::cli

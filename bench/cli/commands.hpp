@@ -9,10 +9,10 @@
 
 namespace rappids::cli {
 
-void add_render_command(CLI::App& app);  // cmd_render.cpp: depth images of a scene
 // Commands that record their command line for provenance get it from main
 // (`command_line` outlives parsing).
 void add_scene_command(CLI::App& app, const std::string& command_line);  // cmd_scene.cpp: a scene and its map
+void add_render_command(CLI::App& app, const std::string& command_line);  // cmd_render.cpp: depth images
 void add_fly_command(CLI::App& app, const std::string& command_line);    // cmd_fly.cpp: one episode to JSON
 void add_run_commands(CLI::App& app, const std::string& command_line);   // cmd_run.cpp: run, merge, report
 void add_check_command(CLI::App& app, const std::string& command_line);  // cmd_check.cpp: the RAPPIDS Monte-Carlo tests

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   std::string command_line = "rappids-bench";
   for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
   rappids::cli::add_scene_command(app, command_line);
-  rappids::cli::add_render_command(app);
+  rappids::cli::add_render_command(app, command_line);
   rappids::cli::add_check_command(app, command_line);
   rappids::cli::add_fly_command(app, command_line);
   rappids::cli::add_run_commands(app, command_line);

@@ -52,8 +52,7 @@ Candidate FovSampler::sample(const SamplerContext& /*ctx*/, Rng& rng) {
   return c;
 }
 
-namespace {
-EndpointRanges read_ranges(ParamReader& r) {
+EndpointRanges read_endpoint_ranges(ParamReader& r) {
   EndpointRanges e;
   e.d_min = r.get("d_min", e.d_min);
   e.d_max = r.get("d_max", e.d_max);
@@ -61,18 +60,17 @@ EndpointRanges read_ranges(ParamReader& r) {
   e.T_max = r.get("T_max", e.T_max);
   return e;
 }
-}  // namespace
 
 std::unique_ptr<Sampler> make_full_fov_sampler(const StrategyParams& params) {
   ParamReader r(params, "full-fov");
-  const EndpointRanges e = read_ranges(r);
+  const EndpointRanges e = read_endpoint_ranges(r);
   r.finish();
   return std::make_unique<FovSampler>(0.0, e);
 }
 
 std::unique_ptr<Sampler> make_fov_margin_sampler(const StrategyParams& params) {
   ParamReader r(params, "fov-margin");
-  const EndpointRanges e = read_ranges(r);
+  const EndpointRanges e = read_endpoint_ranges(r);
   const double margin = r.get("margin", 0.1);
   r.finish();
   return std::make_unique<FovSampler>(margin, e);

@@ -78,6 +78,9 @@ class FovSampler : public Sampler {
   double fx_ = 1, fy_ = 1, cx_ = 0, cy_ = 0;
 };
 
+/// Reads d_min, d_max, T_min, T_max (defaults EndpointRanges) for a factory.
+EndpointRanges read_endpoint_ranges(ParamReader& r);
+
 /// Factories for the registry. Parameters: d_min, d_max [m], T_min, T_max [s]
 /// (defaults EndpointRanges) and, for fov-margin, margin (default 0.1, in
 /// [0, 0.5)).

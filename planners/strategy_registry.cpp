@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "planners/depth_room_sampler.hpp"
 #include "planners/sampler.hpp"
 #include "planners/utility.hpp"
 
@@ -71,6 +72,7 @@ StrategyRegistry make_builtin_strategy_registry() {
   StrategyRegistry r;
   r.register_sampler("full-fov", make_full_fov_sampler);
   r.register_sampler("fov-margin", make_fov_margin_sampler);
+  r.register_sampler("depth-room", make_depth_room_sampler);
   r.register_utility("exploration", make_exploration_utility);
   r.register_utility("goal-progress", make_goal_progress_utility);
   return r;

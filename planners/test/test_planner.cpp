@@ -194,7 +194,7 @@ TEST(Planner, TimeBudgetStopsThePlanner) {
 TEST(Strategies, RegistryNamesErrorsAndParams) {
   StrategyRegistry reg = make_builtin_strategy_registry();
   const auto names = reg.names();
-  EXPECT_EQ(names.samplers, (std::vector<std::string>{"fov-margin", "full-fov"}));
+  EXPECT_EQ(names.samplers, (std::vector<std::string>{"depth-room", "fov-margin", "full-fov"}));
   EXPECT_EQ(names.utilities, (std::vector<std::string>{"exploration", "goal-progress"}));
   try {
     reg.make_sampler("nope");

@@ -13,7 +13,9 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include "bench/harness/config_json.hpp"
 #include "bench/harness/suite.hpp"
+#include "metrics/statistics.hpp"
 #include "bench/harness/yaml_reader.hpp"
 #include "planners/sampler.hpp"
 #include "scenes/random.hpp"
@@ -179,10 +181,25 @@ TEST(ShippedSuites, PaperHasEveryPredefinedVariantFourDensitiesAndASaggingBatter
   std::set<std::string> predefined;
   for (const VariantSpec& v : predefined_variants()) predefined.insert(v.name);
   EXPECT_EQ(predefined.size(), 14u);
-  EXPECT_EQ(variant_names(s), predefined);
+  std::set<std::string> expected = predefined;
+  expected.insert("paper+depth-room");  // the new heuristic, paper with one switch changed
+  EXPECT_EQ(variant_names(s), expected);
+  for (const VariantSpec& v : s.variants) {
+    if (v.name != "paper+depth-room") continue;
+    VariantSpec paper = paper_variant();
+    EXPECT_EQ(v.sampler, "depth-room");
+    paper.name = v.name;
+    paper.sampler = v.sampler;
+    paper.sampler_params = v.sampler_params;
+    EXPECT_EQ(to_json(paper), to_json(v)) << "paper+depth-room must differ from paper only in its sampler";
+  }
   std::set<double> densities;
   for (const SuiteSceneSet& set : s.scene_sets) {
     densities.insert(set.spec.density);
+    // Enough seeds for a success-rate interval no wider than +-10 points at worst (p = 0.5).
+    const auto n = static_cast<std::uint64_t>(set.seeds * set.episodes_per_scene);
+    const ConfidenceInterval ci = wilson_interval(n / 2, n);
+    EXPECT_LE(0.5 * (ci.hi - ci.lo), 0.10) << set.name << ": " << n << " episodes per cell";
     EXPECT_LT(set.base.vehicle.battery.capacity_Ah, BatteryParams{}.capacity_Ah);
     EXPECT_LT(set.base.vehicle.battery.initial_soc, 1.0);
   }

@@ -7,7 +7,8 @@ file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/
 add_library(rappids_harness ${harness_sources})
 target_include_directories(rappids_harness PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(rappids_harness PUBLIC rappids_scenes rappids_planners rappids_metrics rappids_sim
-                      nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX rappids_build_info)
+                      nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX rappids_build_info
+                      PRIVATE ZLIB::ZLIB)  # replay reads gzipped episode records
 
 # The rappids-bench executable: one cmd_<name>.cpp per subcommand.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
@@ -31,3 +32,16 @@ rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
 
 # The nightly regression comparator's own tests (Python standard library only).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)
+
+# CI's reproducibility check of the committed paper results: replay a spread
+# sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded
+# records (exit 1 on any difference). Only once results/paper is committed.
+# (Configuring again when results/ changes picks the test up once they land.)
+if(IS_DIRECTORY ${PROJECT_SOURCE_DIR}/results)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/results)
+endif()
+if(EXISTS ${PROJECT_SOURCE_DIR}/results/paper/run.json)
+  add_test(NAME paper_reproducible
+           COMMAND rappids-bench replay ${PROJECT_SOURCE_DIR}/bench/suites/paper.yaml --sample 15
+                   --compare ${PROJECT_SOURCE_DIR}/results/paper --out ${CMAKE_CURRENT_BINARY_DIR}/paper_replay)
+endif()

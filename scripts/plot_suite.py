@@ -1,12 +1,18 @@
 #!/usr/bin/python3
 """Plots of a suite run directory written by `rappids-bench run` / `report`.
 
-usage: scripts/plot_suite.py RUN_DIR
+usage: scripts/plot_suite.py RUN_DIR [OUT_DIR]
 
 success_vs_density.png  success and collision-free rate versus tree density,
-                        one line per variant, Wilson 95 % interval bars
+                        one line per variant, Wilson 95 % interval bars; when
+                        the suite has the one-change ablations, one row of
+                        panels per family (rappids + one change, paper - one
+                        change, everything else against paper)
 latency.png             planner latency (thread CPU time per planned frame)
-                        distribution per variant, from frames.csv.gz
+                        per variant: from frames.csv.gz when the run kept its
+                        frames, else the per-episode p50 and p99 from the
+                        episode records (episodes.jsonl or episodes.jsonl.gz)
+Figures go to OUT_DIR (default RUN_DIR).
 Uses Debian's python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
 import csv
@@ -38,51 +44,118 @@ def scene_set_density(run):
     return out
 
 
+def variant_families(variants):
+    """[(title, [variants])]: the ablation families if present, else all."""
+    added = [v for v in variants if v.startswith("rappids+")]
+    removed = [v for v in variants if v.startswith("paper-")]
+    if not added and not removed:
+        return [("", variants)]
+    ends = [v for v in ("rappids", "paper") if v in variants]
+    families = []
+    if added:
+        families.append(("rappids + one of the paper's changes", ends + added))
+    if removed:
+        families.append(("paper - one of its changes", ends + removed))
+    rest = [v for v in variants if v not in added and v not in removed and v not in ends]
+    if rest:
+        families.append(("other variants against paper", ends + rest))
+    return families
+
+
+def open_text(path):
+    return gzip.open(path, "rt") if path.endswith(".gz") else open(path)
+
+
+def episode_records(d):
+    for name in ("episodes.jsonl", "episodes.jsonl.gz"):
+        p = os.path.join(d, name)
+        if os.path.exists(p):
+            with open_text(p) as f:
+                return [json.loads(line) for line in f if line.strip()]
+    return []
+
+
+def plot_rates(d, out, run, summary):
+    density = scene_set_density(run)
+    groups = summary["groups"]
+    variants = sorted({g["variant"] for g in groups})
+    families = variant_families(variants)
+    fig, axes = plt.subplots(len(families), 2, figsize=(11, 4 * len(families)), sharey=True, squeeze=False)
+    for row, (title, members) in enumerate(families):
+        for metric, ax in zip(("success", "collision_free"), axes[row]):
+            for i, v in enumerate(members):
+                rows = sorted((density.get(g["scene_set"], np.nan), g[metric]) for g in groups if g["variant"] == v)
+                x = np.array([r[0] for r in rows], dtype=float)
+                y = np.array([np.nan if r[1]["rate"] is None else r[1]["rate"] for r in rows], dtype=float)
+                lo = np.array([np.nan if r[1]["ci95"][0] is None else r[1]["ci95"][0] for r in rows], dtype=float)
+                hi = np.array([np.nan if r[1]["ci95"][1] is None else r[1]["ci95"][1] for r in rows], dtype=float)
+                jitter = (i - (len(members) - 1) / 2) * 0.0015
+                style = {"rappids": dict(color="k", ls="--"), "paper": dict(color="k", ls="-", lw=2)}.get(v, {})
+                ax.errorbar(x + jitter, 100 * y, yerr=[100 * (y - lo), 100 * (hi - y)], marker="o", ms=3,
+                            capsize=2, lw=style.pop("lw", 1), label=v, **style)
+            ax.set_xlabel("tree density [trees/m^2]")
+            ax.set_title((title + ": " if title else "") + metric.replace("_", "-") + " rate (Wilson 95 %)",
+                         fontsize=9)
+            ax.grid(alpha=0.3)
+        axes[row][0].set_ylabel("%")
+        axes[row][1].legend(fontsize=6, loc="lower left")
+    footer(fig, run)
+    fig.savefig(os.path.join(out, "success_vs_density.png"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+def plot_latency(d, out, run, summary):
+    variants = sorted({g["variant"] for g in summary["groups"]})
+    per_frame = {v: [] for v in variants}
+    frames_path = os.path.join(d, "frames.csv.gz")
+    if os.path.exists(frames_path):
+        with gzip.open(frames_path, "rt", newline="") as f:
+            for row in csv.DictReader(f):
+                if row["planned"] == "1" and row["latency_cpu_s"] != "":
+                    per_frame.setdefault(row["variant"], []).append(1e3 * float(row["latency_cpu_s"]))
+    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(variants) + 2), 4))
+    if any(per_frame.values()):
+        ax.boxplot([per_frame[v] or [np.nan] for v in variants], labels=variants, whis=(1, 99), showfliers=False)
+        ax.set_ylabel("planner CPU time per frame [ms]\n(box: quartiles, whiskers: p1-p99)")
+    else:
+        p50 = {v: [] for v in variants}
+        p99 = {v: [] for v in variants}
+        for r in episode_records(d):
+            lat = r.get("latency_cpu_s", {})
+            if r.get("frames_planned", 0) > 0 and lat.get("p50") is not None:
+                p50.setdefault(r["variant"], []).append(1e3 * lat["p50"])
+                p99.setdefault(r["variant"], []).append(1e3 * lat["p99"])
+        pos = np.arange(len(variants))
+        b1 = ax.boxplot([p50[v] or [np.nan] for v in variants], positions=pos - 0.18, widths=0.3,
+                        whis=(1, 99), showfliers=False, patch_artist=True)
+        b2 = ax.boxplot([p99[v] or [np.nan] for v in variants], positions=pos + 0.18, widths=0.3,
+                        whis=(1, 99), showfliers=False, patch_artist=True)
+        for b, c in ((b1, "#9ecae1"), (b2, "#fdae6b")):
+            for patch in b["boxes"]:
+                patch.set_facecolor(c)
+        ax.set_xticks(pos, variants)
+        ax.legend([b1["boxes"][0], b2["boxes"][0]], ["episode's median frame", "episode's p99 frame"], fontsize=7)
+        ax.set_ylabel("planner CPU time per frame [ms]\n(distribution over episodes; whiskers p1-p99)")
+    ax.tick_params(axis="x", rotation=60, labelsize=7)
+    ax.grid(alpha=0.3, axis="y")
+    footer(fig, run)
+    fig.savefig(os.path.join(out, "latency.png"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
     d = sys.argv[1]
+    out = sys.argv[2] if len(sys.argv) == 3 else d
+    os.makedirs(out, exist_ok=True)
     with open(os.path.join(d, "run.json")) as f:
         run = json.load(f)
     with open(os.path.join(d, "summary.json")) as f:
         summary = json.load(f)
-    density = scene_set_density(run)
-    groups = summary["groups"]
-    variants = sorted({g["variant"] for g in groups})
-
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-    for metric, ax in zip(("success", "collision_free"), axes):
-        for i, v in enumerate(variants):
-            rows = sorted((density.get(g["scene_set"], np.nan), g[metric]) for g in groups if g["variant"] == v)
-            x = np.array([r[0] for r in rows], dtype=float)
-            y = np.array([np.nan if r[1]["rate"] is None else r[1]["rate"] for r in rows])
-            lo = np.array([np.nan if r[1]["ci95"][0] is None else r[1]["ci95"][0] for r in rows], dtype=float)
-            hi = np.array([np.nan if r[1]["ci95"][1] is None else r[1]["ci95"][1] for r in rows], dtype=float)
-            jitter = (i - (len(variants) - 1) / 2) * 0.0015
-            ax.errorbar(x + jitter, 100 * y, yerr=[100 * (y - lo), 100 * (hi - y)], marker="o", ms=3, capsize=2,
-                        lw=1, label=v)
-        ax.set_xlabel("tree density [trees/m^2]")
-        ax.set_title(metric.replace("_", "-") + " rate (Wilson 95 %)")
-        ax.grid(alpha=0.3)
-    axes[0].set_ylabel("%")
-    axes[1].legend(fontsize=6, loc="lower left")
-    footer(fig, run)
-    fig.savefig(os.path.join(d, "success_vs_density.png"), dpi=150, bbox_inches="tight")
-
-    latency = {v: [] for v in variants}
-    with gzip.open(os.path.join(d, "frames.csv.gz"), "rt", newline="") as f:
-        for row in csv.DictReader(f):
-            if row["planned"] == "1" and row["latency_cpu_s"] != "":
-                latency.setdefault(row["variant"], []).append(1e3 * float(row["latency_cpu_s"]))
-    fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(variants) + 2), 4))
-    data = [latency[v] or [np.nan] for v in variants]
-    ax.boxplot(data, labels=variants, whis=(1, 99), showfliers=False)
-    ax.set_ylabel("planner CPU time per frame [ms] (box: quartiles, whiskers: p1-p99)")
-    ax.tick_params(axis="x", rotation=60, labelsize=7)
-    ax.grid(alpha=0.3, axis="y")
-    footer(fig, run)
-    fig.savefig(os.path.join(d, "latency.png"), dpi=150, bbox_inches="tight")
-    print("plot_suite: wrote success_vs_density.png, latency.png to", d)
+    plot_rates(d, out, run, summary)
+    plot_latency(d, out, run, summary)
+    print("plot_suite: wrote success_vs_density.png, latency.png to", out)
 
 
 if __name__ == "__main__":

@@ -8,13 +8,11 @@
 
 #include "bench/cli/commands.hpp"
 #include "bench/cli/scene_options.hpp"
-#include "bench/harness/config_json.hpp"
 #include "bench/harness/episode.hpp"
+#include "bench/harness/episode_file.hpp"
 #include "bench/harness/provenance.hpp"
 #include "bench/harness/variant.hpp"
 #include "scenes/forest_generator.hpp"
-#include "scenes/forest_spec_json.hpp"
-#include "scenes/top_down_map.hpp"
 
 namespace rappids::cli {
 namespace {
@@ -29,22 +27,6 @@ struct FlyOptions {
   std::string out = "out/fly";
   std::string command_line;
 };
-
-nlohmann::json forest_json(const Forest& f) {
-  nlohmann::json cones = nlohmann::json::array();
-  for (const Cone& c : f.cones)
-    cones.push_back({c.a.x(), c.a.y(), c.a.z(), c.b.x(), c.b.y(), c.b.z(), c.ra, c.rb});
-  nlohmann::json spheres = nlohmann::json::array();
-  for (const Sphere& s : f.spheres) spheres.push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
-  return {{"cones_columns", {"ax", "ay", "az", "bx", "by", "bz", "ra", "rb"}},
-          {"cones", cones},
-          {"spheres_columns", {"x", "y", "z", "r"}},
-          {"spheres", spheres},
-          {"area_min", {f.area_min.x(), f.area_min.y()}},
-          {"area_max", {f.area_max.x(), f.area_max.y()}},
-          {"start", {f.start.x(), f.start.y(), f.start.z()}},
-          {"goal", {f.goal.x(), f.goal.y(), f.goal.z()}}};
-}
 
 void run_fly(const FlyOptions& o) {
   // Resolve and validate everything before running or writing anything.
@@ -72,22 +54,11 @@ void run_fly(const FlyOptions& o) {
 
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
-  nlohmann::json j;
-  j["provenance"] = provenance(o.command_line);
-  j["scene"] = {{"family", o.scene.family}, {"seed", o.scene.seed}, {"spec", forest_spec_to_json(spec)}};
-  j["variant"] = to_json(variant);
-  j["config"] = to_json(config);
-  j["forest"] = forest_json(world.forest());
-  j["episode"] = to_json(out.record);
+  const EpisodeScene scene{o.scene.family, o.scene.seed, spec};
+  const nlohmann::json j =
+      episode_file_json(o.command_line, scene, variant, config, world.forest(), to_json(out.record));
   write_text_file_atomic((dir / "episode.json").string(), j.dump() + "\n");
-
-  std::vector<Eigen::Vector3d> path;
-  for (const FrameRecord& f : out.record.frames) path.push_back(f.p_WB_true);
-  TopDownMapOptions map_options;
-  map_options.clearing_radius = spec.clearing_radius;
-  TopDownMap map = top_down_map(world.forest(), map_options);
-  draw_path(map, path);
-  write_map_png(map, (dir / "path_map.png").string());
+  write_path_map_png(dir / "path_map.png", world.forest(), out.record.frames, spec.clearing_radius);
 
   const EpisodeRecord& r = out.record;
   std::cout << "fly: " << variant.name << " in " << o.scene.family << " seed " << o.scene.seed << ": "

@@ -16,5 +16,6 @@ void add_render_command(CLI::App& app, const std::string& command_line);  // cmd
 void add_fly_command(CLI::App& app, const std::string& command_line);    // cmd_fly.cpp: one episode to JSON
 void add_run_commands(CLI::App& app, const std::string& command_line);   // cmd_run.cpp: run, merge, report
 void add_check_command(CLI::App& app, const std::string& command_line);  // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
+void add_replay_command(CLI::App& app, const std::string& command_line);  // cmd_replay.cpp: rerun suite episodes, compare
 
 }  // namespace rappids::cli

@@ -7,14 +7,12 @@
 #include <set>
 #include <stdexcept>
 
-#include "bench/harness/episode.hpp"
 #include "bench/harness/jsonl_file.hpp"
 #include "bench/harness/provenance.hpp"
+#include "bench/harness/suite_episode.hpp"
 #include "metrics/records.hpp"
 #include "metrics/report.hpp"
 #include "metrics/summary.hpp"
-#include "scenes/embree_device.hpp"
-#include "scenes/forest_generator.hpp"
 
 namespace rappids {
 namespace {
@@ -40,19 +38,6 @@ std::vector<nlohmann::json> sorted_by_key(std::vector<nlohmann::json> records) {
     return a.at("key").get<std::string>() < b.at("key").get<std::string>();
   });
   return records;
-}
-
-nlohmann::json error_record(const EpisodeIdentity& id, const std::string& message) {
-  EpisodeRecord r;
-  r.suite = id.suite;
-  r.variant = id.variant;
-  r.scene_set = id.scene_set;
-  r.scene_seed = id.scene_seed;
-  r.episode = id.episode;
-  r.episode_seed = id.episode_seed;
-  r.end = EpisodeEnd::kError;
-  r.end_message = message;
-  return to_json(r);
 }
 
 }  // namespace
@@ -93,16 +78,9 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
 
   BatchWork work;
   for (const SuiteEpisode& e : episodes) work.keys.push_back(e.key);
-  work.run = [&](std::size_t i) {
-    const SuiteEpisode& e = episodes[i];
-    const EpisodeIdentity id = suite.identity(e);
-    const EmbreeDevice device;  // one per episode: devices are not shared across threads
-    const World world(generate_forest(suite.spec_for(e.scene_set_index), e.scene_seed), device);
-    const EpisodeConfig config = suite.config_for(e.variant_index, e.scene_set_index);
-    return to_json(run_episode(world, config, id, registry).record);
-  };
+  work.run = [&](std::size_t i) { return to_json(run_suite_episode(suite, episodes[i], registry).record); };
   work.error_record = [&](std::size_t i, const std::string& message) {
-    return error_record(suite.identity(episodes[i]), message);
+    return suite_episode_error_record(suite, episodes[i], message);
   };
   work.success = [](const nlohmann::json& r) { return r.value("end", "") == "reached"; };
 
@@ -120,10 +98,15 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
   return stats;
 }
 
-void write_run_reports(const fs::path& dir) {
-  const nlohmann::json run = read_json_file(run_json_path(dir));
-  if (run.value("schema", "") != kRunSchema)
+nlohmann::json read_run_json(const fs::path& dir) {
+  nlohmann::json run = read_json_file(run_json_path(dir));
+  if (!run.is_object() || run.value("schema", "") != kRunSchema)
     throw std::runtime_error("'" + run_json_path(dir).string() + "' is not a rappids-bench run");
+  return run;
+}
+
+void write_run_reports(const fs::path& dir) {
+  const nlohmann::json run = read_run_json(dir);
   const std::vector<EpisodeRecord> episodes = read_json_lines(episodes_path(dir));
   std::set<std::string> variants;
   for (const auto& e : episodes) variants.insert(e.variant);

@@ -40,6 +40,11 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
 /// episodes.jsonl and run.json alone.
 void write_run_reports(const std::filesystem::path& dir);
 
+/// The run.json of a run directory (the resolved suite under "suite"); throws
+/// std::runtime_error naming the file if it is missing, not JSON, or not a
+/// rappids-bench run.
+nlohmann::json read_run_json(const std::filesystem::path& dir);
+
 /// Merges shard directories of one suite into `out_dir`: the union of their
 /// records, sorted by key, with reports; identical to an unsharded run's
 /// records (up to timings). Throws if the shards ran different suites,

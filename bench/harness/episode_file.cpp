@@ -1,0 +1,51 @@
+#include "bench/harness/episode_file.hpp"
+
+#include "bench/harness/config_json.hpp"
+#include "bench/harness/provenance.hpp"
+#include "scenes/forest_spec_json.hpp"
+#include "scenes/top_down_map.hpp"
+
+namespace rappids {
+
+nlohmann::json forest_json(const Forest& f) {
+  nlohmann::json cones = nlohmann::json::array();
+  for (const Cone& c : f.cones)
+    cones.push_back({c.a.x(), c.a.y(), c.a.z(), c.b.x(), c.b.y(), c.b.z(), c.ra, c.rb});
+  nlohmann::json spheres = nlohmann::json::array();
+  for (const Sphere& s : f.spheres) spheres.push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
+  return {{"cones_columns", {"ax", "ay", "az", "bx", "by", "bz", "ra", "rb"}},
+          {"cones", cones},
+          {"spheres_columns", {"x", "y", "z", "r"}},
+          {"spheres", spheres},
+          {"area_min", {f.area_min.x(), f.area_min.y()}},
+          {"area_max", {f.area_max.x(), f.area_max.y()}},
+          {"start", {f.start.x(), f.start.y(), f.start.z()}},
+          {"goal", {f.goal.x(), f.goal.y(), f.goal.z()}}};
+}
+
+nlohmann::json episode_file_json(const std::string& command_line, const EpisodeScene& scene,
+                                 const VariantSpec& variant, const EpisodeConfig& config, const Forest& forest,
+                                 const nlohmann::json& episode) {
+  nlohmann::json j;
+  j["provenance"] = provenance(command_line);
+  j["scene"] = {{"family", scene.family}, {"seed", scene.seed}, {"spec", forest_spec_to_json(scene.spec)}};
+  j["variant"] = to_json(variant);
+  j["config"] = to_json(config);
+  j["forest"] = forest_json(forest);
+  j["episode"] = episode;
+  return j;
+}
+
+void write_path_map_png(const std::filesystem::path& path, const Forest& forest,
+                        const std::vector<FrameRecord>& frames, double clearing_radius) {
+  std::vector<Eigen::Vector3d> p_W;
+  p_W.reserve(frames.size());
+  for (const FrameRecord& f : frames) p_W.push_back(f.p_WB_true);
+  TopDownMapOptions options;
+  options.clearing_radius = clearing_radius;
+  TopDownMap map = top_down_map(forest, options);
+  draw_path(map, p_W);
+  write_map_png(map, path.string());
+}
+
+}  // namespace rappids

@@ -1,0 +1,33 @@
+#include "bench/harness/suite_episode.hpp"
+
+#include "metrics/records.hpp"
+#include "scenes/embree_device.hpp"
+#include "scenes/forest_generator.hpp"
+
+namespace rappids {
+
+EpisodeOutput run_suite_episode(const Suite& suite, const SuiteEpisode& e, const StrategyRegistry& registry,
+                                bool force_frames) {
+  const EpisodeIdentity id = suite.identity(e);
+  const EmbreeDevice device;  // one per episode: devices are not shared across threads
+  const World world(generate_forest(suite.spec_for(e.scene_set_index), e.scene_seed), device);
+  EpisodeConfig config = suite.config_for(e.variant_index, e.scene_set_index);
+  if (force_frames) config.settings.record_frames = true;
+  return run_episode(world, config, id, registry);
+}
+
+nlohmann::json suite_episode_error_record(const Suite& suite, const SuiteEpisode& e, const std::string& message) {
+  const EpisodeIdentity id = suite.identity(e);
+  EpisodeRecord r;
+  r.suite = id.suite;
+  r.variant = id.variant;
+  r.scene_set = id.scene_set;
+  r.scene_seed = id.scene_seed;
+  r.episode = id.episode;
+  r.episode_seed = id.episode_seed;
+  r.end = EpisodeEnd::kError;
+  r.end_message = message;
+  return to_json(r);
+}
+
+}  // namespace rappids

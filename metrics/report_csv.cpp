@@ -78,6 +78,7 @@ Row group_row(const GroupSummary& g) {
   r.quantiles("latency_cpu_s", g.latency_cpu_s);
   r.quantiles("latency_wall_s", g.latency_wall_s);
   r.quantiles("candidates_per_frame", g.candidates_per_frame);
+  r.count("latency_from_episodes", g.latency_from_episodes ? 1 : 0);
   r.count("frames_planned", g.frames_planned);
   r.count("frames_without_trajectory", g.frames_without_trajectory);
   r.count("status_higher_cost", g.status_totals.higher_cost);

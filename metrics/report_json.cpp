@@ -68,6 +68,7 @@ json group_json(const GroupSummary& g) {
               {"latency_cpu_s", quantile_json(g.latency_cpu_s)},
               {"latency_wall_s", quantile_json(g.latency_wall_s)},
               {"candidates_per_frame", quantile_json(g.candidates_per_frame)},
+              {"latency_from_episodes", g.latency_from_episodes},
               {"frames_planned", g.frames_planned},
               {"frames_without_trajectory", g.frames_without_trajectory},
               {"status_totals", status_json(g.status_totals)}};

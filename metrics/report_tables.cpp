@@ -19,7 +19,12 @@ struct Table {
   std::string title;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  std::string note;  ///< printed under the table when not empty
 };
+
+constexpr const char* kEpisodeLatencyNote =
+    "* no per-frame records: CPU latency p50 / p90 / p99 are medians over episodes of each episode's "
+    "p50 / p90 / p99, max the largest episode max; candidates / frame is exact.";
 
 struct Section {
   std::string scene_set;
@@ -74,6 +79,7 @@ std::vector<Section> build_sections(const Summary& s) {
     return out.back();
   };
   for (const auto& g : s.groups) {
+    if (g.latency_from_episodes) section_for(g.scene_set).groups.note = kEpisodeLatencyNote;
     section_for(g.scene_set).groups.rows.push_back(
         {g.variant, std::to_string(g.n), percent_ci(g.success), percent_ci(g.collision_free),
          mean_sd(g.time_to_goal_s, 2), mean_sd(g.path_length_m, 2), mean_sd(g.mean_speed_mps, 2),
@@ -81,7 +87,8 @@ std::vector<Section> build_sections(const Summary& s) {
          mean_sd(g.max_axis_speed_mps, 2) +
              (g.max_axis_speed_mps.n ? " (" + fixed(g.max_axis_speed_mps.max, 2) + ")" : ""),
          g.mean_utility.n ? general(g.mean_utility.mean, 4) : "n/a",
-         g.squared_jerk_integral.n ? general(g.squared_jerk_integral.mean, 4) : "n/a", latency_ms(g.latency_cpu_s),
+         g.squared_jerk_integral.n ? general(g.squared_jerk_integral.mean, 4) : "n/a",
+         latency_ms(g.latency_cpu_s) + (g.latency_from_episodes && g.latency_cpu_s.n ? " *" : ""),
          g.candidates_per_frame.n ? fixed(g.candidates_per_frame.mean, 1) : "n/a",
          std::to_string(g.frames_without_trajectory) + " / " + std::to_string(g.frames_planned)});
   }
@@ -128,6 +135,7 @@ void md_table(std::string& out, const Table& t) {
     out += "\n";
   }
   out += "\n";
+  if (!t.note.empty()) out += md_cell(t.note) + "\n\n";
 }
 
 // ---- LaTeX -----------------------------------------------------------------
@@ -178,6 +186,7 @@ void tex_table(std::string& out, const Table& t) {
   out += "\\hline\n";
   for (const auto& row : t.rows) line(row);
   out += "\\hline\n\\end{tabular}\n\n";
+  if (!t.note.empty()) out += "{\\footnotesize " + tex_escape(t.note) + "}\n\n";
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <stdexcept>
@@ -65,6 +66,40 @@ std::map<PairKey, const EpisodeRecord*> index_of(const std::vector<EpisodeRecord
 
 enum class Metric : std::uint64_t { kTimeToGoal = 1, kLatencyP50 = 2 };
 
+double median(std::vector<double> xs) { return quantile_stats(xs).p50; }
+
+// Latency and candidates of a group whose records kept no frames, from the
+// episodes' own summaries (GroupSummary::latency_from_episodes).
+void from_episode_latency(GroupSummary& g, const std::vector<const EpisodeRecord*>& episodes) {
+  std::vector<double> p50, p90, p99;
+  double max = -std::numeric_limits<double>::infinity(), weighted = 0.0;
+  std::uint64_t frames = 0;
+  for (const EpisodeRecord* e : episodes) {
+    const LatencySummary& l = e->latency_cpu_s;
+    if (e->frames_planned == 0 || std::isnan(l.p50)) continue;
+    p50.push_back(l.p50);
+    if (!std::isnan(l.p90)) p90.push_back(l.p90);
+    if (!std::isnan(l.p99)) p99.push_back(l.p99);
+    if (!std::isnan(l.max)) max = std::max(max, l.max);
+    weighted += l.mean * static_cast<double>(e->frames_planned);  // NaN mean -> NaN: not exact
+    frames += e->frames_planned;
+  }
+  const StatusCounts& t = g.status_totals;
+  g.candidates_per_frame = QuantileStats{};
+  g.candidates_per_frame.n = g.frames_planned;
+  g.candidates_per_frame.mean = static_cast<double>(t.higher_cost + t.input_infeasible + t.velocity_inadmissible +
+                                                    t.in_collision + t.collision_free) /
+                                static_cast<double>(g.frames_planned);
+  g.latency_from_episodes = true;
+  if (frames == 0) return;
+  g.latency_cpu_s.n = frames;
+  g.latency_cpu_s.p50 = median(std::move(p50));
+  g.latency_cpu_s.p90 = median(std::move(p90));
+  g.latency_cpu_s.p99 = median(std::move(p99));
+  g.latency_cpu_s.max = std::isinf(max) ? std::numeric_limits<double>::quiet_NaN() : max;
+  g.latency_cpu_s.mean = weighted / static_cast<double>(frames);
+}
+
 }  // namespace
 
 void SummaryOptions::validate() const { bootstrap.validate(); }
@@ -121,6 +156,7 @@ GroupSummary summarize_group(const std::vector<const EpisodeRecord*>& episodes) 
   g.latency_cpu_s = quantile_stats(lat_cpu);
   g.latency_wall_s = quantile_stats(lat_wall);
   g.candidates_per_frame = quantile_stats(cand);
+  if (cand.empty() && g.frames_planned > 0) from_episode_latency(g, episodes);
   return g;
 }
 

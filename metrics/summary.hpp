@@ -61,6 +61,13 @@ struct GroupSummary {
   QuantileStats latency_cpu_s;        ///< over all planned frames carrying a latency [s]
   QuantileStats latency_wall_s;       ///< over all planned frames carrying a latency [s]
   QuantileStats candidates_per_frame; ///< candidates_sampled over all planned frames
+  /// The records kept no frames (record_frames: false): latency_cpu_s is then
+  /// built from each episode's LatencySummary instead: p50 / p90 / p99 are the
+  /// medians over episodes of the episodes' p50 / p90 / p99, max the largest
+  /// episode max, mean the frame-weighted mean of the episode means (exact),
+  /// n the planned frames; latency_wall_s stays empty; candidates_per_frame
+  /// has only its mean (all candidates / planned frames, exact) and n.
+  bool latency_from_episodes = false;
   std::uint64_t frames_planned = 0;             ///< sum of EpisodeRecord::frames_planned
   std::uint64_t frames_without_trajectory = 0;  ///< sum of the fallback counts
   StatusCounts status_totals;                   ///< sum of EpisodeRecord::status_totals

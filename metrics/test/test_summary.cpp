@@ -139,8 +139,13 @@ TEST(Summary, GroupsHaveHandComputedRates) {
   // Count check: values <= 6 are 1 + 2 + 3 * 4 = 15.
   EXPECT_NEAR(a.latency_cpu_s.p50, 6.5e-3, 1e-15);
   EXPECT_NEAR(a.latency_cpu_s.mean, 6.5e-3, 1e-15);  // mean of i + k = 4.5 + 2
-  EXPECT_EQ(b.latency_cpu_s.n, 0u);
-  EXPECT_TRUE(std::isnan(b.latency_cpu_s.p50));
+  // B kept no frames: its latency is the episodes' (only p50 = 1 ms is set).
+  EXPECT_FALSE(a.latency_from_episodes);
+  EXPECT_TRUE(b.latency_from_episodes);
+  EXPECT_EQ(b.latency_cpu_s.n, 30u);
+  EXPECT_DOUBLE_EQ(b.latency_cpu_s.p50, 1e-3);
+  EXPECT_TRUE(std::isnan(b.latency_cpu_s.p90));
+  EXPECT_DOUBLE_EQ(b.candidates_per_frame.mean, 5.0);  // 15 candidates over 3 planned frames
   EXPECT_EQ(a.candidates_per_frame.n, 30u);
   EXPECT_DOUBLE_EQ(a.candidates_per_frame.mean, 200.0);
   EXPECT_DOUBLE_EQ(a.candidates_per_frame.max, 300.0);
@@ -239,6 +244,72 @@ TEST(Summary, EmptyInput) {
   EXPECT_TRUE(s.groups.empty());
   EXPECT_TRUE(s.comparisons.empty());
   EXPECT_THROW(summarize_group({}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rappids
+
+namespace rappids {
+namespace {
+
+// Records without frames: the group's latency comes from the episodes'
+// summaries. Against the same records with frames: the frame-weighted mean
+// and the max are exact, and with one episode per group so are the
+// quantiles; the candidates per frame are all candidates / planned frames.
+TEST(Summary, LatencyFromEpisodeSummariesWhenFramesAreOff) {
+  std::vector<EpisodeRecord> with_frames;
+  for (std::uint64_t i = 0; i < 5; ++i) {
+    EpisodeRecord e = make("A", "s1", i, 'R', 10.0);
+    e.frames_planned = 0;
+    e.status_totals = {};
+    for (int k = 0; k < 7 + static_cast<int>(i); ++k) {
+      FrameRecord f;
+      f.t_s = 0.03 * k;
+      f.planned = k % 3 != 2;
+      f.latency_cpu_s = f.planned ? 1e-4 * static_cast<double>((k * 7 + static_cast<int>(i) * 3) % 11 + 1) : kNaN;
+      f.candidates_sampled = f.planned ? 50 + 10 * static_cast<std::uint64_t>(k) : 0;
+      if (f.planned) {
+        ++e.frames_planned;
+        e.status_totals.higher_cost += f.candidates_sampled;  // every candidate gets one status
+      }
+      e.frames.push_back(f);
+    }
+    e.latency_cpu_s = summarize_latency(e.frames);
+    with_frames.push_back(e);
+  }
+  std::vector<EpisodeRecord> without = with_frames;
+  for (auto& e : without) e.frames.clear();
+
+  const GroupSummary pooled = summarize_group({&with_frames[0], &with_frames[1], &with_frames[2], &with_frames[3],
+                                               &with_frames[4]});
+  const GroupSummary from_eps = summarize_group({&without[0], &without[1], &without[2], &without[3], &without[4]});
+  EXPECT_FALSE(pooled.latency_from_episodes);
+  EXPECT_TRUE(from_eps.latency_from_episodes);
+  EXPECT_EQ(from_eps.latency_cpu_s.n, pooled.latency_cpu_s.n);
+  EXPECT_NEAR(from_eps.latency_cpu_s.mean, pooled.latency_cpu_s.mean, 1e-15);
+  EXPECT_EQ(from_eps.latency_cpu_s.max, pooled.latency_cpu_s.max);
+  EXPECT_EQ(from_eps.candidates_per_frame.n, pooled.candidates_per_frame.n);
+  EXPECT_NEAR(from_eps.candidates_per_frame.mean, pooled.candidates_per_frame.mean, 1e-12);
+  EXPECT_TRUE(std::isnan(from_eps.candidates_per_frame.p50));
+  EXPECT_TRUE(std::isnan(from_eps.latency_wall_s.p50));
+  // p50 of the episode p50s.
+  std::vector<double> p50s;
+  for (const auto& e : without) p50s.push_back(e.latency_cpu_s.p50);
+  std::sort(p50s.begin(), p50s.end());
+  EXPECT_EQ(from_eps.latency_cpu_s.p50, p50s[2]);
+
+  for (std::uint64_t i = 0; i < 5; ++i) {
+    const GroupSummary one_pooled = summarize_group({&with_frames[i]});
+    const GroupSummary one = summarize_group({&without[i]});
+    EXPECT_EQ(one.latency_cpu_s.p50, one_pooled.latency_cpu_s.p50);
+    EXPECT_EQ(one.latency_cpu_s.p90, one_pooled.latency_cpu_s.p90);
+    EXPECT_EQ(one.latency_cpu_s.p99, one_pooled.latency_cpu_s.p99);
+  }
+  // The tables mark such cells and say why.
+  Summary s = summarize(without, SummaryOptions{});
+  const std::string md = tables_markdown(s, nlohmann::json::object());
+  EXPECT_NE(md.find(" *"), std::string::npos);
+  EXPECT_NE(md.find("no per-frame records"), std::string::npos);
 }
 
 }  // namespace

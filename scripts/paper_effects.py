@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""The effect of each of the paper's changes, from a paper-suite run.
+
+usage: scripts/paper_effects.py RUN_DIR [OUT.md]
+
+For every change X (fov-margin, goal-progress, thrust-command, goal-yaw,
+velocity-check, thrust-adaptation) and every scene set, on the episodes both
+variants flew with the same (scene set, seed, episode):
+  added:   rappids+X - rappids   (the change alone on the original)
+  removed: paper - paper-X       (what the change contributes to the paper's planner)
+and for every other variant V derived from paper (such as paper+depth-room):
+  V - paper.
+Each cell: the difference in success rate in points, with the discordant
+pairs b/c (A succeeded and B not / B and not A) and McNemar's exact two-sided
+p; and the same for collision-free. A third table pools the scene sets and
+gives the mean paired difference of continuous per-episode metrics (tracking
+error, time to goal where both reached, minimum clearance, max per-axis
+speed, planner CPU latency p50) with a normal 95 % interval (mean +-
+1.96 sd / sqrt(n)). Reads episodes.jsonl or .jsonl.gz and
+run.json; standard library only. Writes Markdown to OUT.md (default stdout).
+"""
+import gzip
+import json
+import math
+import os
+import sys
+
+CHANGES = ["fov-margin", "goal-progress", "thrust-command", "goal-yaw", "velocity-check", "thrust-adaptation"]
+
+
+def records(d):
+    for name in ("episodes.jsonl", "episodes.jsonl.gz"):
+        p = os.path.join(d, name)
+        if os.path.exists(p):
+            opener = gzip.open if name.endswith(".gz") else open
+            with opener(p, "rt") as f:
+                return [json.loads(line) for line in f if line.strip()]
+    sys.exit("paper_effects: no episodes.jsonl(.gz) in " + d)
+
+
+def mcnemar_p(b, c):
+    """Exact two-sided McNemar p: binomial(b + c, 1/2), doubled tail, capped at 1."""
+    n = b + c
+    if n == 0:
+        return 1.0
+    k = min(b, c)
+    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2.0 ** n
+    return min(1.0, 2.0 * tail)
+
+
+def outcome(r, metric):
+    if metric == "success":
+        return r["end"] == "reached"
+    return r["end"] not in ("collision", "error")
+
+
+def paired(by_key, a, b, scene_set, metric):
+    pairs = [(ra, by_key[(b, s, seed, ep)]) for (va, s, seed, ep), ra in by_key.items()
+             if va == a and s == scene_set and (b, s, seed, ep) in by_key]
+    if not pairs:
+        return None
+    bb = sum(1 for x, y in pairs if outcome(x, metric) and not outcome(y, metric))
+    cc = sum(1 for x, y in pairs if outcome(y, metric) and not outcome(x, metric))
+    return len(pairs), 100.0 * (bb - cc) / len(pairs), bb, cc, mcnemar_p(bb, cc)
+
+
+def cell(res):
+    if res is None:
+        return "n/a"
+    n, diff, b, c, p = res
+    mark = " **" if p < 0.05 else ""
+    return "%+.1f (%d/%d, p = %.2g)%s" % (diff, b, c, p, mark)
+
+
+CONTINUOUS = [
+    ("tracking error mean cm", lambda r: 100.0 * r["tracking_error_mean_m"], False),
+    ("time to goal s (both reached)", lambda r: r["time_to_goal_s"], True),
+    ("min clearance m", lambda r: r["min_clearance_m"], False),
+    ("max axis speed m/s", lambda r: max(r["max_abs_v_W"]), False),
+    ("CPU latency p50 ms", lambda r: 1e3 * r["latency_cpu_s"]["p50"], False),
+]
+
+
+def number(x):
+    return x is not None and not (isinstance(x, float) and math.isnan(x))
+
+
+def paired_mean(by_key, a, b, value, reached_only):
+    diffs = []
+    for (va, s, seed, ep), ra in by_key.items():
+        rb = by_key.get((b, s, seed, ep))
+        if va != a or rb is None:
+            continue
+        if reached_only and not (ra["end"] == "reached" and rb["end"] == "reached"):
+            continue
+        try:
+            x, y = value(ra), value(rb)
+        except (TypeError, KeyError, ValueError):
+            continue
+        if number(x) and number(y):
+            diffs.append(x - y)
+    if len(diffs) < 2:
+        return "n/a"
+    m = sum(diffs) / len(diffs)
+    sd = math.sqrt(sum((d - m) ** 2 for d in diffs) / (len(diffs) - 1))
+    h = 1.96 * sd / math.sqrt(len(diffs))
+    return "%+.3g [%+.3g, %+.3g] (n = %d)" % (m, m - h, m + h, len(diffs))
+
+
+def main():
+    if len(sys.argv) not in (2, 3):
+        sys.exit(__doc__)
+    d = sys.argv[1]
+    rows = records(d)
+    with open(os.path.join(d, "run.json")) as f:
+        run = json.load(f)
+    sets = [s["name"] for s in run["suite"]["scene_sets"]]
+    density = {s["name"]: s.get("spec", {}).get("density") for s in run["suite"]["scene_sets"]}
+    by_key = {(r["variant"], r["scene_set"], r["scene_seed"], r["episode"]): r for r in rows}
+    variants = sorted({r["variant"] for r in rows})
+    comparisons = []
+    for x in CHANGES:
+        if "rappids+" + x in variants and "rappids" in variants:
+            comparisons.append(("%s added to rappids" % x, "rappids+" + x, "rappids"))
+        if "paper-" + x in variants and "paper" in variants:
+            comparisons.append(("%s removed from paper" % x, "paper", "paper-" + x))
+    for v in variants:
+        if v.startswith("paper+") and "paper" in variants:
+            comparisons.append(("%s against paper" % v, v, "paper"))
+    out = []
+    prov = run.get("provenance", {})
+    out.append("<!-- scripts/paper_effects.py %s; run commit %s -->\n" % (d, prov.get("git_commit", "?")))
+    for metric in ("success", "collision_free"):
+        out.append("### Effect on the %s rate (A - B, points)\n" % metric.replace("_", "-"))
+        out.append("Cells: difference in points (discordant pairs A-only/B-only, McNemar exact p); "
+                   "** p < 0.05.\n")
+        out.append("| change | A | B | " + " | ".join("%s (%s/m²)" % (s, density[s]) for s in sets) + " |")
+        out.append("| :--- | :--- | :--- | " + " | ".join("---:" for _ in sets) + " |")
+        for title, a, b in comparisons:
+            out.append("| %s | %s | %s | " % (title, a, b) +
+                       " | ".join(cell(paired(by_key, a, b, s, metric)) for s in sets) + " |")
+        out.append("")
+    out.append("### Paired differences of continuous metrics, all scene sets (A - B, mean [95 % CI])\n")
+    out.append("| change | A | B | " + " | ".join(name for name, _, _ in CONTINUOUS) + " |")
+    out.append("| :--- | :--- | :--- | " + " | ".join("---:" for _ in CONTINUOUS) + " |")
+    for title, a, b in comparisons:
+        out.append("| %s | %s | %s | " % (title, a, b) +
+                   " | ".join(paired_mean(by_key, a, b, f, both) for _, f, both in CONTINUOUS) + " |")
+    out.append("")
+    text = "\n".join(out) + "\n"
+    if len(sys.argv) == 3:
+        with open(sys.argv[2], "w") as f:
+            f.write(text)
+    else:
+        sys.stdout.write(text)
+
+
+if __name__ == "__main__":
+    main()

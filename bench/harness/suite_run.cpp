@@ -9,6 +9,7 @@
 
 #include "bench/harness/jsonl_file.hpp"
 #include "bench/harness/provenance.hpp"
+#include "bench/harness/replay.hpp"
 #include "bench/harness/suite_episode.hpp"
 #include "metrics/records.hpp"
 #include "metrics/report.hpp"
@@ -63,17 +64,31 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
                         {"episodes_total", episodes.size()}};
   fs::create_directories(options.out_dir);
   const fs::path run_json = run_json_path(options.out_dir);
+  const nlohmann::json invocation_provenance = provenance(options.command_line);
+  run["provenance"] = invocation_provenance;
+  run["threads"] = options.threads;
+  run["invocations"] = nlohmann::json::array();
   if (fs::exists(run_json)) {
-    const nlohmann::json old = read_json_file(run_json);
-    if (old.value("suite", nlohmann::json()) != run["suite"])
+    if (!options.resume)
       throw std::runtime_error(options.out_dir.string() +
-                               " holds a run of a different suite configuration; choose another --out");
+                               " holds a run already: pass --resume to finish it, or choose another --out");
+    const nlohmann::json old = read_json_file(run_json);
+    if (const auto d = suite_difference(old.value("suite", nlohmann::json()), run["suite"]))
+      throw std::runtime_error(options.out_dir.string() + " holds a run of a different suite configuration (" +
+                               d->path + ": " + short_json(d->a) + " there, " + short_json(d->b) +
+                               " here); choose another --out");
     if (old.value("shard", "") != run["shard"])
       throw std::runtime_error(options.out_dir.string() + " holds shard " + old.value("shard", "?") +
                                ", not " + options.shard.to_string());
+    // A resumed run keeps the provenance of the invocation that started it
+    // and lists every invocation.
+    if (old.contains("provenance")) run["provenance"] = old["provenance"];
+    if (old.contains("threads")) run["threads"] = old["threads"];
+    if (old.contains("invocations") && old["invocations"].is_array()) run["invocations"] = old["invocations"];
   }
-  run["provenance"] = provenance(options.command_line);
-  run["threads"] = options.threads;
+  run["invocations"].push_back({{"provenance", invocation_provenance},
+                                {"threads", options.threads},
+                                {"finished", false}});
   write_text_file_atomic(run_json.string(), run.dump(2) + "\n");
 
   BatchWork work;
@@ -91,6 +106,12 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
   batch.shard = options.shard;
   batch.progress = options.progress;
   const BatchStats stats = run_batch(work, batch);
+  run["invocations"].back().update({{"finished", true},
+                                    {"episodes_run", stats.ran},
+                                    {"episodes_resumed", stats.skipped},
+                                    {"errors", stats.errors},
+                                    {"wall_s", stats.wall_s}});
+  write_text_file_atomic(run_json.string(), run.dump(2) + "\n");
 
   // The shard is complete: make the file canonical (sorted by key) and report.
   write_jsonl_atomic(batch.out_file, sorted_by_key(read_jsonl(batch.out_file)));
@@ -134,8 +155,9 @@ void merge_runs(const fs::path& out_dir, const std::vector<fs::path>& shard_dirs
     if (suite.is_null()) {
       suite = run.at("suite");
       total = run.at("episodes_total").get<std::size_t>();
-    } else if (run.at("suite") != suite) {
-      throw std::runtime_error("merge: " + dir.string() + " ran a different suite configuration");
+    } else if (const auto d = suite_difference(suite, run.at("suite"))) {
+      throw std::runtime_error("merge: " + dir.string() + " ran a different suite configuration (" + d->path + ": " +
+                               short_json(d->b) + " there, " + short_json(d->a) + " in the first shard)");
     }
     shards.push_back({{"dir", dir.string()}, {"shard", run.value("shard", "")}, {"provenance", run["provenance"]}});
     for (nlohmann::json& r : read_jsonl(episodes_path(dir))) {

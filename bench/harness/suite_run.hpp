@@ -2,7 +2,10 @@
 // Running a suite into a directory, rebuilding its reports, merging shards.
 //
 // A run directory holds:
-//   run.json         the resolved suite, the shard, and provenance
+//   run.json         the resolved suite, the shard, the provenance of the
+//                    invocation that started the run, and "invocations":
+//                    one entry per run/resume (provenance, threads,
+//                    episodes run and resumed, errors, wall_s, finished)
 //   episodes.jsonl   one EpisodeRecord per line (with its frames), appended
 //                    whole as each episode ends; sorted by key once the
 //                    shard is complete

@@ -134,7 +134,38 @@ TEST_F(SuiteRun, KilledRunResumesToTheUninterruptedResult) {
   // Without --resume the directory is refused and nothing is lost.
   EXPECT_NE(run({"run", kSmoke, "--no-progress", "--out", d.string()}), 0);
   EXPECT_EQ(line_count(file), done);
-  ASSERT_EQ(run({"run", kSmoke, "--resume", "--no-progress", "--out", d.string()}), 0);
+  // A suite of another configuration is refused too (its seed differs).
+  const fs::path other = fresh_dir("other_suite");
+  fs::create_directories(other);
+  {
+    std::ifstream in(kSmoke);
+    std::string text((std::istreambuf_iterator<char>(in)), {});
+    const std::size_t at = text.find("\nseed: ");
+    ASSERT_NE(at, std::string::npos);
+    text.insert(at + 7, "9");
+    std::ofstream(other / "smoke.yaml") << text;
+  }
+  EXPECT_NE(run({"run", (other / "smoke.yaml").string(), "--resume", "--no-progress", "--out", d.string()}), 0);
+  EXPECT_EQ(line_count(file), done);
+  // The same suite by another spelling of its path resumes: the path is not
+  // part of the configuration.
+  const std::string smoke_other_spelling = std::string(RAPPIDS_TEST_SOURCE_DIR) + "/bench/./suites/smoke.yaml";
+  ASSERT_EQ(run({"run", smoke_other_spelling, "--resume", "--no-progress", "--out", d.string()}), 0);
+  // run.json keeps the starting invocation's provenance and lists both
+  // invocations (the refused ones are not among them).
+  {
+    std::ifstream in(d / "run.json");
+    const nlohmann::json run_json = nlohmann::json::parse(in);
+    const auto& inv = run_json.at("invocations");
+    ASSERT_EQ(inv.size(), 2u);
+    EXPECT_FALSE(inv[0].at("finished").get<bool>());
+    EXPECT_TRUE(inv[1].at("finished").get<bool>());
+    EXPECT_EQ(inv[1].at("episodes_resumed").get<std::size_t>(), done);
+    EXPECT_EQ(inv[1].at("episodes_run").get<std::size_t>(), 12u - done);
+    EXPECT_GT(inv[1].at("wall_s").get<double>(), 0.0);
+    EXPECT_EQ(run_json.at("provenance"), inv[0].at("provenance"));
+    EXPECT_NE(inv[1].at("provenance").at("command").get<std::string>().find("--resume"), std::string::npos);
+  }
   const auto recs = records(d);
   std::set<std::string> keys;
   for (const auto& r : read_jsonl(file)) keys.insert(r.at("key").get<std::string>());

@@ -31,7 +31,8 @@ import numpy as np  # noqa: E402
 def footer(fig, run):
     prov = run.get("provenance", {})
     fig.text(0.01, 0.005, "rappids-bench %s, suite %s, %s" % (
-        prov.get("git_commit", "?")[:12], run["suite"].get("name", "?"), prov.get("time_utc", "")),
+        prov.get("git_commit", "?")[:12], run["suite"].get("suite", run["suite"].get("name", "?")),
+        prov.get("time_utc", "")),
         fontsize=6, color="gray")
 
 
@@ -99,6 +100,7 @@ def plot_rates(d, out, run, summary):
             ax.grid(alpha=0.3)
         axes[row][0].set_ylabel("%")
         axes[row][1].legend(fontsize=6, loc="lower left")
+    fig.subplots_adjust(hspace=0.35)
     footer(fig, run)
     fig.savefig(os.path.join(out, "success_vs_density.png"), dpi=150, bbox_inches="tight")
     plt.close(fig)

@@ -22,7 +22,7 @@ file(GLOB micro_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/bm_*
 if(micro_sources)
   add_executable(rappids_micro ${micro_sources})
   target_include_directories(rappids_micro PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(rappids_micro PRIVATE rappids_harness benchmark::benchmark_main OpenMP::OpenMP_CXX)
+  target_link_libraries(rappids_micro PRIVATE rappids_harness benchmark::benchmark OpenMP::OpenMP_CXX)
 endif()
 
 # Tests of the CLI and the harness (they may run the rappids-bench binary,

@@ -129,7 +129,7 @@ def main():
             comparisons.append(("%s against paper" % v, v, "paper"))
     out = []
     prov = run.get("provenance", {})
-    out.append("<!-- scripts/paper_effects.py %s; run commit %s -->\n" % (d, prov.get("git_commit", "?")))
+    out.append("<!-- scripts/paper_effects.py %s; run commit %s -->\n" % (os.path.relpath(d), prov.get("git_commit", "?")))
     for metric in ("success", "collision_free"):
         out.append("### Effect on the %s rate (A - B, points)\n" % metric.replace("_", "-"))
         out.append("Cells: difference in points (discordant pairs A-only/B-only, McNemar exact p); "

@@ -7,9 +7,6 @@
 // rule and the JSON difference locator against their definitions.
 #include <gtest/gtest.h>
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,16 +23,17 @@
 #include "bench/harness/replay.hpp"
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_run.hpp"
+#include "bench/test/rappids_bench_process.hpp"
 
-extern char** environ;
 
 namespace rappids {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(RAPPIDS_TEST_BINARY_DIR) + "/bench/rappids-bench";
-const std::string kSmoke = std::string(RAPPIDS_TEST_SOURCE_DIR) + "/bench/suites/smoke.yaml";
+using test_process::kBinary;
+using test_process::read_text;
+const std::string kSmoke = test_process::shipped_suite("smoke");
 
 // A one-set, one-variant suite that keeps no frames (small camera, short flight).
 const char* kTinySuite = R"(suite: tiny
@@ -47,50 +45,14 @@ episode: {time_limit_s: 8, goal_distance: 10, camera: {width: 160, height: 120},
 planner: {candidates: 300}
 )";
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("rappids_replay_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  return d;
-}
+fs::path fresh_dir(const std::string& name) { return test_process::fresh_dir("replay", name); }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct Result {
-  int code = -1;
-  std::string out, err;
-};
+using Result = test_process::Captured;
 
 /// Runs rappids-bench with `args`, capturing stdout and stderr.
 Result run(const std::vector<std::string>& args) {
   static int calls = 0;
-  const fs::path logs = fresh_dir("logs_" + std::to_string(calls++));
-  fs::create_directories(logs);
-  const std::string out_path = (logs / "out").string(), err_path = (logs / "err").string();
-  std::vector<std::string> all{kBinary};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  Result r;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
-    int status = 0;
-    waitpid(pid, &status, 0);
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  posix_spawn_file_actions_destroy(&actions);
-  r.out = read_text(out_path);
-  r.err = read_text(err_path);
-  return r;
+  return test_process::run_captured(args, fresh_dir("logs_" + std::to_string(calls++)));
 }
 
 nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(read_text(p)); }

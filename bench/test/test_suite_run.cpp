@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,40 +19,20 @@
 
 #include "bench/harness/jsonl_file.hpp"
 #include "bench/harness/suite_run.hpp"
+#include "bench/test/rappids_bench_process.hpp"
 
-extern char** environ;
 
 namespace rappids {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBinary = std::string(RAPPIDS_TEST_BINARY_DIR) + "/bench/rappids-bench";
-const std::string kSmoke = std::string(RAPPIDS_TEST_SOURCE_DIR) + "/bench/suites/smoke.yaml";
+using test_process::kBinary;
+using test_process::run;
+using test_process::spawn;
+const std::string kSmoke = test_process::shipped_suite("smoke");
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("rappids_suite_run_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  return d;
-}
-
-pid_t spawn(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
-}
-
-int run(std::vector<std::string> args) {
-  args.insert(args.begin(), kBinary);
-  const pid_t pid = spawn(args);
-  if (pid < 0) return -1;
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+fs::path fresh_dir(const std::string& name) { return test_process::fresh_dir("suite_run", name); }
 
 /// The run's records without timings, sorted by key: what must be identical.
 std::vector<std::string> records(const fs::path& dir) {
@@ -134,17 +113,10 @@ TEST_F(SuiteRun, KilledRunResumesToTheUninterruptedResult) {
   // Without --resume the directory is refused and nothing is lost.
   EXPECT_NE(run({"run", kSmoke, "--no-progress", "--out", d.string()}), 0);
   EXPECT_EQ(line_count(file), done);
-  // A suite of another configuration is refused too (its seed differs).
+  // A suite of another configuration under the same name is refused too.
   const fs::path other = fresh_dir("other_suite");
   fs::create_directories(other);
-  {
-    std::ifstream in(kSmoke);
-    std::string text((std::istreambuf_iterator<char>(in)), {});
-    const std::size_t at = text.find("\nseed: ");
-    ASSERT_NE(at, std::string::npos);
-    text.insert(at + 7, "9");
-    std::ofstream(other / "smoke.yaml") << text;
-  }
+  std::ofstream(other / "smoke.yaml") << "suite: smoke\nseed: 91\nscene_sets: [{name: sparse, seeds: 1}]\nvariants: [paper]\n";
   EXPECT_NE(run({"run", (other / "smoke.yaml").string(), "--resume", "--no-progress", "--out", d.string()}), 0);
   EXPECT_EQ(line_count(file), done);
   // The same suite by another spelling of its path resumes: the path is not

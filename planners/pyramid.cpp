@@ -152,98 +152,37 @@ void PyramidInflater::build_blocks() {
 // at least the current nearest depth cannot change anything and are skipped;
 // the others are read pixel by pixel.
 
-bool PyramidInflater::grow_right(Rect& e, int dreq, int& dexp) {
-  if (e.r >= ar_) return false;
-  const int rn = std::min((e.r / kBlock + 1) * kBlock, ar_);
-  const int bx = e.r / kBlock;
+template <PyramidInflater::Edge E>
+bool PyramidInflater::grow(Rect& e, int dreq, int& dexp) {
+  // The edge is a column (right, left) or a row (top, bottom); it moves by
+  // +1 (right, bottom) or -1 (left, top) line per step, across the span
+  // [lo, hi) of the other axis.
+  constexpr bool kColumn = E == Edge::kRight || E == Edge::kLeft;
+  constexpr bool kForward = E == Edge::kRight || E == Edge::kBottom;
+  int& pos = E == Edge::kRight ? e.r : E == Edge::kLeft ? e.l : E == Edge::kTop ? e.t : e.b;
+  const int limit = E == Edge::kRight ? ar_ : E == Edge::kLeft ? al_ : E == Edge::kTop ? at_ : ab_;
+  const int lo = kColumn ? e.t : e.l, hi = kColumn ? e.b : e.r;
+  if (kForward ? pos >= limit : pos <= limit) return false;
+  const int first = kForward ? pos : pos - 1;  // the first line outside
+  const int target = kForward ? std::min((pos / kBlock + 1) * kBlock, limit)
+                              : std::max(((pos - 1) / kBlock) * kBlock, limit);
+  const int line_block = first / kBlock;
   int nd = 0;
-  for (int by = e.t / kBlock; by <= (e.b - 1) / kBlock; ++by)
-    if (blk(bx, by) < dexp) dirty_[nd++] = by;
+  for (int k = lo / kBlock; k <= (hi - 1) / kBlock; ++k)
+    if ((kColumn ? blk(line_block, k) : blk(k, line_block)) < dexp) dirty_[nd++] = k;
   if (nd == 0) {
-    e.r = rn;
+    pos = target;
     return true;
   }
-  for (int c = e.r; c < rn; ++c) {
+  for (int line = first; kForward ? line < target : line >= target; line += kForward ? 1 : -1) {
     int m = 0xFFFF;
     for (int i = 0; i < nd; ++i) {
-      const int y0 = std::max(e.t, dirty_[i] * kBlock), y1 = std::min(e.b, dirty_[i] * kBlock + kBlock);
-      for (int y = y0; y < y1; ++y) m = std::min(m, pix(c, y));
+      const int s0 = std::max(lo, dirty_[i] * kBlock), s1 = std::min(hi, dirty_[i] * kBlock + kBlock);
+      for (int s = s0; s < s1; ++s) m = std::min(m, kColumn ? pix(line, s) : pix(s, line));
     }
     if (m < dreq) return false;
     dexp = std::min(dexp, m);
-    e.r = c + 1;
-  }
-  return true;
-}
-
-bool PyramidInflater::grow_left(Rect& e, int dreq, int& dexp) {
-  if (e.l <= al_) return false;
-  const int ln = std::max(((e.l - 1) / kBlock) * kBlock, al_);
-  const int bx = (e.l - 1) / kBlock;
-  int nd = 0;
-  for (int by = e.t / kBlock; by <= (e.b - 1) / kBlock; ++by)
-    if (blk(bx, by) < dexp) dirty_[nd++] = by;
-  if (nd == 0) {
-    e.l = ln;
-    return true;
-  }
-  for (int c = e.l - 1; c >= ln; --c) {
-    int m = 0xFFFF;
-    for (int i = 0; i < nd; ++i) {
-      const int y0 = std::max(e.t, dirty_[i] * kBlock), y1 = std::min(e.b, dirty_[i] * kBlock + kBlock);
-      for (int y = y0; y < y1; ++y) m = std::min(m, pix(c, y));
-    }
-    if (m < dreq) return false;
-    dexp = std::min(dexp, m);
-    e.l = c;
-  }
-  return true;
-}
-
-bool PyramidInflater::grow_top(Rect& e, int dreq, int& dexp) {
-  if (e.t <= at_) return false;
-  const int tn = std::max(((e.t - 1) / kBlock) * kBlock, at_);
-  const int by = (e.t - 1) / kBlock;
-  int nd = 0;
-  for (int bx = e.l / kBlock; bx <= (e.r - 1) / kBlock; ++bx)
-    if (blk(bx, by) < dexp) dirty_[nd++] = bx;
-  if (nd == 0) {
-    e.t = tn;
-    return true;
-  }
-  for (int y = e.t - 1; y >= tn; --y) {
-    int m = 0xFFFF;
-    for (int i = 0; i < nd; ++i) {
-      const int c0 = std::max(e.l, dirty_[i] * kBlock), c1 = std::min(e.r, dirty_[i] * kBlock + kBlock);
-      for (int c = c0; c < c1; ++c) m = std::min(m, pix(c, y));
-    }
-    if (m < dreq) return false;
-    dexp = std::min(dexp, m);
-    e.t = y;
-  }
-  return true;
-}
-
-bool PyramidInflater::grow_bottom(Rect& e, int dreq, int& dexp) {
-  if (e.b >= ab_) return false;
-  const int bn = std::min((e.b / kBlock + 1) * kBlock, ab_);
-  const int by = e.b / kBlock;
-  int nd = 0;
-  for (int bx = e.l / kBlock; bx <= (e.r - 1) / kBlock; ++bx)
-    if (blk(bx, by) < dexp) dirty_[nd++] = bx;
-  if (nd == 0) {
-    e.b = bn;
-    return true;
-  }
-  for (int y = e.b; y < bn; ++y) {
-    int m = 0xFFFF;
-    for (int i = 0; i < nd; ++i) {
-      const int c0 = std::max(e.l, dirty_[i] * kBlock), c1 = std::min(e.r, dirty_[i] * kBlock + kBlock);
-      for (int c = c0; c < c1; ++c) m = std::min(m, pix(c, y));
-    }
-    if (m < dreq) return false;
-    dexp = std::min(dexp, m);
-    e.b = y + 1;
+    pos = kForward ? line + 1 : line;
   }
   return true;
 }
@@ -279,10 +218,10 @@ bool PyramidInflater::expand(int col0, int row0, int dreq, Rect& e, int& dexp) {
   e = {col0, row0, col0 + 1, row0 + 1};
   bool r = true, t = true, l = true, b = true;
   while (r || t || l || b) {
-    if (r) r = grow_right(e, dreq, dexp);
-    if (t) t = grow_top(e, dreq, dexp);
-    if (l) l = grow_left(e, dreq, dexp);
-    if (b) b = grow_bottom(e, dreq, dexp);
+    if (r) r = grow<Edge::kRight>(e, dreq, dexp);
+    if (t) t = grow<Edge::kTop>(e, dreq, dexp);
+    if (l) l = grow<Edge::kLeft>(e, dreq, dexp);
+    if (b) b = grow<Edge::kBottom>(e, dreq, dexp);
   }
   return true;
 }

@@ -106,10 +106,12 @@ class PyramidInflater {
   int blk(int bx, int by) const { return blocks_[by * bw_ + bx]; }
   bool window_clear(double u, double v, int dreq_mm);
   bool expand(int col0, int row0, int dreq, Rect& e, int& dexp);
-  bool grow_right(Rect& e, int dreq, int& dexp);
-  bool grow_left(Rect& e, int dreq, int& dexp);
-  bool grow_top(Rect& e, int dreq, int& dexp);
-  bool grow_bottom(Rect& e, int dreq, int& dexp);
+  enum class Edge { kRight, kLeft, kTop, kBottom };
+  /// Moves one edge of `e` outward to the next block boundary (or the usable
+  /// area's edge), line by line, while every pixel it takes in is at least
+  /// dreq; dexp tracks the nearest depth inside. False when it cannot move.
+  template <Edge E>
+  bool grow(Rect& e, int dreq, int& dexp);
   bool shrink(const Rect& e, int thr, double u, double v, Rect& f);
   struct Order { bool col_major, c_rev, y_rev; };
   bool scan_region(int c0, int c1, int y0, int y1, const Order& o, int thr, double u, double v, Rect& f);

@@ -228,33 +228,27 @@ bool PyramidInflater::expand(int col0, int row0, int dreq, Rect& e, int& dexp) {
 
 // ---- separation predicates --------------------------------------------------
 
-bool PyramidInflater::sep_right(int R, int c, double d) const {
-  const double aR = ax(R), ac = ax(c), diff = ac - aR;
+// A face clears a pixel edge `diff` beyond it (in tangent-plane
+// coordinates) at depth d: at once when diff covers r at min_check_distance
+// with the edge's slant factor h_edge, else when diff d covers r with the
+// larger of the face's slant factor and the sampling bound s_min.
+bool PyramidInflater::face_clears(double diff, double h_edge, double h_face, double s_min, double d) const {
   if (!(diff > 0.0)) return false;
   const double r = p_.radius;
-  if (diff >= r * hx(c) / p_.min_check_distance) return true;
-  return diff * d >= r * std::max(su_, hx(R));
+  if (diff >= r * h_edge / p_.min_check_distance) return true;
+  return diff * d >= r * std::max(s_min, h_face);
+}
+bool PyramidInflater::sep_right(int R, int c, double d) const {
+  return face_clears(ax(c) - ax(R), hx(c), hx(R), su_, d);
 }
 bool PyramidInflater::sep_left(int L, int c, double d) const {
-  const double aL = ax(L), ae = ax(c + 1), diff = aL - ae;
-  if (!(diff > 0.0)) return false;
-  const double r = p_.radius;
-  if (diff >= r * hx(c + 1) / p_.min_check_distance) return true;
-  return diff * d >= r * std::max(su_, hx(L));
+  return face_clears(ax(L) - ax(c + 1), hx(c + 1), hx(L), su_, d);
 }
 bool PyramidInflater::sep_top(int T, int y, double d) const {
-  const double bT = ay(T), be = ay(y + 1), diff = bT - be;
-  if (!(diff > 0.0)) return false;
-  const double r = p_.radius;
-  if (diff >= r * hy(y + 1) / p_.min_check_distance) return true;
-  return diff * d >= r * std::max(sv_, hy(T));
+  return face_clears(ay(T) - ay(y + 1), hy(y + 1), hy(T), sv_, d);
 }
 bool PyramidInflater::sep_bottom(int B, int y, double d) const {
-  const double bB = ay(B), by = ay(y), diff = by - bB;
-  if (!(diff > 0.0)) return false;
-  const double r = p_.radius;
-  if (diff >= r * hy(y) / p_.min_check_distance) return true;
-  return diff * d >= r * std::max(sv_, hy(B));
+  return face_clears(ay(y) - ay(B), hy(y), hy(B), sv_, d);
 }
 
 // Largest position a face may take to clear the pixel: closed form, then

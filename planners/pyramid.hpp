@@ -118,6 +118,7 @@ class PyramidInflater {
   bool scan_blocks(int c0, int c1, int y0, int y1, const Order& o, int thr, double u, double v, Rect& f);
   bool separate_pixel(int c, int y, int p, double u, double v, Rect& f);
   // Separation predicates: obstacle pixel at depth d [m] against a face.
+  bool face_clears(double diff, double h_edge, double h_face, double s_min, double d) const;
   bool sep_right(int R, int c, double d) const;
   bool sep_left(int L, int c, double d) const;
   bool sep_top(int T, int y, double d) const;

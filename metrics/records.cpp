@@ -52,19 +52,6 @@ EpisodeEnd episode_end_from_string(std::string_view name) {
                               "' is unknown (expected reached, collision, timeout, diverged or error)");
 }
 
-std::uint64_t StatusCounts::total() const {
-  return higher_cost + input_infeasible + velocity_inadmissible + in_collision + collision_free;
-}
-
-StatusCounts& StatusCounts::operator+=(const StatusCounts& o) {
-  higher_cost += o.higher_cost;
-  input_infeasible += o.input_infeasible;
-  velocity_inadmissible += o.velocity_inadmissible;
-  in_collision += o.in_collision;
-  collision_free += o.collision_free;
-  return *this;
-}
-
 void FrameRecord::validate() const {
   const std::string where = "FrameRecord";
   if (!(std::isfinite(t_s) && t_s >= 0.0)) bad(where, "t_s", num(t_s), "must be finite and >= 0");

@@ -16,6 +16,8 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "planners/candidate_status.hpp"  // StatusCounts, PlannerStageTimes (header-only)
+
 namespace rappids {
 
 /// Schema tag written into every episode JSON object and checked on reading.
@@ -33,19 +35,6 @@ enum class EpisodeEnd {
 std::string_view to_string(EpisodeEnd end);
 /// Inverse of to_string; throws std::invalid_argument naming an unknown name.
 EpisodeEnd episode_end_from_string(std::string_view name);
-
-/// Planner candidate counts per evaluation outcome (RAPPIDS's early-exit
-/// cascade: each evaluated candidate ends in exactly one of these).
-struct StatusCounts {
-  std::uint64_t higher_cost = 0;            ///< rejected: cost bound not better than the best
-  std::uint64_t input_infeasible = 0;       ///< rejected: thrust / body-rate limits
-  std::uint64_t velocity_inadmissible = 0;  ///< rejected: speed limit
-  std::uint64_t in_collision = 0;           ///< rejected: pyramid collision check failed
-  std::uint64_t collision_free = 0;         ///< accepted as the new best
-  std::uint64_t total() const;
-  StatusCounts& operator+=(const StatusCounts& o);
-  bool operator==(const StatusCounts&) const = default;
-};
 
 /// One cycle of one episode. Positions/velocities are of the body B in the
 /// world W [m, m/s]; "true" is the simulator's state, "est" the planner's input.
@@ -110,6 +99,9 @@ struct EpisodeRecord {
   double squared_jerk_integral = kNaN;  ///< integral of |jerk|^2 of the executed reference [m^2/s^5]
   double mean_utility = kNaN;           ///< mean utility (planner cost) of the chosen trajectories
   StatusCounts status_totals;           ///< status counts summed over the episode
+  /// Planner wall time per stage summed over the episode [s] (measured, so
+  /// not part of the deterministic record; absent in older records: zeros).
+  PlannerStageTimes planner_stage_wall_s;
   std::vector<FrameRecord> frames;      ///< per-frame log (may be empty)
 
   /// Throws std::invalid_argument naming the field and value: variant and

@@ -1,9 +1,11 @@
 // JSON (de)serialisation of FrameRecord / EpisodeRecord and JSON lines.
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "metrics/format_detail.hpp"
 #include "metrics/records.hpp"
@@ -72,21 +74,37 @@ Eigen::Vector3d get_vec3(const json& j, const std::string& where, const char* ke
 }
 
 json status_json(const StatusCounts& s) {
-  return json{{"higher_cost", s.higher_cost},
-              {"input_infeasible", s.input_infeasible},
-              {"velocity_inadmissible", s.velocity_inadmissible},
-              {"in_collision", s.in_collision},
-              {"collision_free", s.collision_free}};
+  json j = json::object();
+  for (const CandidateStatus c : kAllCandidateStatuses) j[std::string(to_string(c))] = s[c];
+  return j;
 }
 
 StatusCounts status_from(const json& j, const std::string& where) {
   StatusCounts s;
-  s.higher_cost = get_u64(j, where, "higher_cost");
-  s.input_infeasible = get_u64(j, where, "input_infeasible");
-  s.velocity_inadmissible = get_u64(j, where, "velocity_inadmissible");
-  s.in_collision = get_u64(j, where, "in_collision");
-  s.collision_free = get_u64(j, where, "collision_free");
+  for (const CandidateStatus c : kAllCandidateStatuses) s[c] = get_u64(j, where, std::string(to_string(c)).c_str());
   return s;
+}
+
+// The planner's stage times, in the order PlannerStageTimes declares them.
+constexpr std::array<std::pair<const char*, double PlannerStageTimes::*>, 6> kStageFields = {{
+    {"sampling_s", &PlannerStageTimes::sampling_s},
+    {"cost_s", &PlannerStageTimes::cost_s},
+    {"feasibility_s", &PlannerStageTimes::feasibility_s},
+    {"velocity_s", &PlannerStageTimes::velocity_s},
+    {"collision_s", &PlannerStageTimes::collision_s},
+    {"pyramid_s", &PlannerStageTimes::pyramid_s},
+}};
+
+json stage_times_json(const PlannerStageTimes& t) {
+  json j = json::object();
+  for (const auto& [key, member] : kStageFields) j[key] = number(t.*member);
+  return j;
+}
+
+PlannerStageTimes stage_times_from(const json& j, const std::string& where) {
+  PlannerStageTimes t;
+  for (const auto& [key, member] : kStageFields) t.*member = get_double(j, where, key);
+  return t;
 }
 
 // Parses without validating (the episode validates once, frames included).
@@ -168,7 +186,8 @@ nlohmann::json to_json(const EpisodeRecord& e, FramesInJson frames) {
          {"frames_without_trajectory", e.frames_without_trajectory},
          {"squared_jerk_integral", number(e.squared_jerk_integral)},
          {"mean_utility", number(e.mean_utility)},
-         {"status_totals", status_json(e.status_totals)}};
+         {"status_totals", status_json(e.status_totals)},
+         {"planner_stage_wall_s", stage_times_json(e.planner_stage_wall_s)}};
   if (frames == FramesInJson::kInclude) {
     json arr = json::array();
     for (const auto& f : e.frames) arr.push_back(to_json(f));
@@ -215,6 +234,8 @@ EpisodeRecord episode_from_json(const nlohmann::json& j) {
   e.squared_jerk_integral = get_double(j, where, "squared_jerk_integral");
   e.mean_utility = get_double(j, where, "mean_utility");
   e.status_totals = status_from(field(j, where, "status_totals"), where + ".status_totals");
+  if (const auto it = j.find("planner_stage_wall_s"); it != j.end())  // absent in records before it existed
+    e.planner_stage_wall_s = stage_times_from(*it, where + ".planner_stage_wall_s");
   if (const auto it = j.find("frames"); it != j.end()) {
     if (!it->is_array()) bad_field(where, "frames", "must be an array, got " + std::string(it->type_name()));
     e.frames.reserve(it->size());

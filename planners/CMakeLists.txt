@@ -1,9 +1,14 @@
 # planners/: the RAPPIDS planner. Knows nothing of forests or Embree: it sees
 # a depth image, intrinsics, the estimated state and a goal.
+# The candidate statuses and planner statistics the records share with the
+# planner (header-only, no dependencies).
+add_library(rappids_plan_stats INTERFACE)
+target_include_directories(rappids_plan_stats INTERFACE ${PROJECT_SOURCE_DIR})
+
 file(GLOB planners_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rappids_planners ${planners_sources})
 target_include_directories(rappids_planners PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids_planners PUBLIC rappids_camera_model Eigen3::Eigen)
+target_link_libraries(rappids_planners PUBLIC rappids_camera_model rappids_plan_stats Eigen3::Eigen)
 
 # Tests may use scenes/ to render forests (the planner library itself may not).
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_planners rappids_scenes)

@@ -8,15 +8,24 @@
 
 namespace rappids {
 
-const char* to_string(CandidateStatus s) {
-  switch (s) {
-    case CandidateStatus::kHigherCost: return "higher_cost";
-    case CandidateStatus::kInputInfeasible: return "input_infeasible";
-    case CandidateStatus::kVelocityInadmissible: return "velocity_inadmissible";
-    case CandidateStatus::kInCollision: return "in_collision";
-    case CandidateStatus::kCollisionFree: return "collision_free";
+std::string_view to_string(PlanExit e) {
+  switch (e) {
+    case PlanExit::kFound: return "found";
+    case PlanExit::kNothingPassed: return "nothing_passed";
+    case PlanExit::kOutOfTime: return "out_of_time";
   }
   return "unknown";
+}
+
+CandidateStatus PlanResult::rejected_most() const {
+  CandidateStatus most = CandidateStatus::kCollisionFree;
+  std::uint64_t n = 0;
+  for (const CandidateStatus s : kAllCandidateStatuses)
+    if (s != CandidateStatus::kCollisionFree && status[s] > n) {
+      most = s;
+      n = status[s];
+    }
+  return most;
 }
 
 void PlannerBudget::validate() const {
@@ -81,7 +90,7 @@ PlanResult Planner::plan(const PlannerInput& in) {
   const int cap = cfg_.budget.max_candidates > 0 ? cfg_.budget.max_candidates : INT_MAX;
   int evaluated = 0;
   bool out_of_time = false;
-  auto count = [&res](CandidateStatus s) { ++res.status_counts[static_cast<int>(s)]; };
+  auto count = [&res](CandidateStatus s) { ++res.status[s]; };
 
   while (evaluated < cap && !out_of_time) {
     if (timed && Clock::now() >= deadline) break;
@@ -145,14 +154,16 @@ PlanResult Planner::plan(const PlannerInput& in) {
       }
       count(CandidateStatus::kCollisionFree);
       best = util_[i];
-      res.found = true;
+      res.exit = PlanExit::kFound;
       res.trajectory = traj;
       res.utility = util_[i];
     }
   }
   res.candidates = evaluated;
+  res.out_of_time = out_of_time || (timed && evaluated < cap);
+  if (!res.found()) res.exit = res.out_of_time ? PlanExit::kOutOfTime : PlanExit::kNothingPassed;
   res.pyramids_built = checker_.stats().pyramids_built;
-  res.pyramid_time_s = checker_.stats().inflation_time_s;
+  res.times.pyramid_s = checker_.stats().inflation_time_s;
   res.total_time_s = seconds(start, Clock::now());
   return res;
 }

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "planners/candidate_status.hpp"
 #include "planners/collision_checker.hpp"
 #include "planners/input_feasibility.hpp"
 #include "planners/sampler.hpp"
@@ -20,18 +21,6 @@
 #include "scenes/camera_model.hpp"
 
 namespace rappids {
-
-/// How each candidate ended (exactly one each), in the order of the checks.
-enum class CandidateStatus : int {
-  kHigherCost = 0,        ///< utility not better than the best so far / utility_to_beat
-  kInputInfeasible = 1,   ///< thrust or body rate out of limits (or indeterminable)
-  kVelocityInadmissible = 2,
-  kInCollision = 3,
-  kCollisionFree = 4,     ///< passed everything and became the best so far
-};
-constexpr int kNumCandidateStatuses = 5;
-/// "higher_cost", "input_infeasible", "velocity_inadmissible", "in_collision", "collision_free".
-const char* to_string(CandidateStatus s);
 
 /// When the planner stops: after max_candidates candidates, or when max_time_s
 /// of wall time has passed, whichever comes first; -1 disables a limit (not
@@ -76,22 +65,30 @@ struct PlannerInput {
   std::uint64_t seed = 0;  ///< seeds the candidate sampling
 };
 
-/// Wall time per stage [s]. Trajectory construction counts as feasibility;
-/// cost includes building trajectories only for utilities that need them.
-struct StageTimes {
-  double sampling_s = 0, cost_s = 0, feasibility_s = 0, velocity_s = 0, collision_s = 0;
+/// How plan() ended.
+enum class PlanExit {
+  kFound,          ///< a candidate passed every check; the best one is returned
+  kNothingPassed,  ///< the candidate budget was spent and none passed (see rejected_most())
+  kOutOfTime,      ///< the time budget ran out before any candidate passed
 };
+/// "found", "nothing_passed", "out_of_time".
+std::string_view to_string(PlanExit e);
 
 struct PlanResult {
-  bool found = false;
-  Trajectory trajectory;       ///< in C; valid iff found
-  double utility = 0.0;        ///< of trajectory; valid iff found
-  std::array<int, kNumCandidateStatuses> status_counts{};  ///< indexed by CandidateStatus
-  int candidates = 0;          ///< evaluated (= sum of status_counts)
+  PlanExit exit = PlanExit::kNothingPassed;
+  bool found() const { return exit == PlanExit::kFound; }
+  /// The time budget cut the search short (whether or not one was found).
+  bool out_of_time = false;
+  Trajectory trajectory;       ///< in C; valid iff found()
+  double utility = 0.0;        ///< of trajectory; valid iff found()
+  StatusCounts status;         ///< how the evaluated candidates ended
+  int candidates = 0;          ///< evaluated (= status.total())
   int pyramids_built = 0;
-  double pyramid_time_s = 0.0; ///< part of collision time spent inflating
-  StageTimes times;
-  double total_time_s = 0.0;
+  PlannerStageTimes times;     ///< wall time per stage (zero unless measure_stage_times)
+  double total_time_s = 0.0;   ///< wall time of plan() [s]
+  /// Why nothing passed: the rejecting check that ended the most candidates
+  /// (ties go to the earlier check); kCollisionFree if none was rejected.
+  CandidateStatus rejected_most() const;
 };
 
 class Planner {

@@ -366,35 +366,35 @@ void cone_occluded(const RTCOccludedFunctionNArguments* args) {
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-void validate_forest(const Forest& forest) {
-  for (std::size_t i = 0; i < forest.cones.size(); ++i) {
-    const Cone& c = forest.cones[i];
-    const std::string name = "Forest.cones[" + std::to_string(i) + "]";
+void validate_geometry(const SceneGeometry& geometry) {
+  for (std::size_t i = 0; i < geometry.cones.size(); ++i) {
+    const Cone& c = geometry.cones[i];
+    const std::string name = "SceneGeometry.cones[" + std::to_string(i) + "]";
     if (!finite(c.a) || !finite(c.b)) throw std::invalid_argument(name + " has a non-finite end point");
     if (!((c.b - c.a).norm() > 0.0)) throw std::invalid_argument(name + " has zero length");
     if (!(c.ra > 0.0) || !std::isfinite(c.ra)) throw std::invalid_argument(name + ".ra is invalid: " + std::to_string(c.ra));
     if (!(c.rb > 0.0) || !std::isfinite(c.rb)) throw std::invalid_argument(name + ".rb is invalid: " + std::to_string(c.rb));
   }
-  for (std::size_t i = 0; i < forest.spheres.size(); ++i) {
-    const Sphere& s = forest.spheres[i];
-    const std::string name = "Forest.spheres[" + std::to_string(i) + "]";
+  for (std::size_t i = 0; i < geometry.spheres.size(); ++i) {
+    const Sphere& s = geometry.spheres[i];
+    const std::string name = "SceneGeometry.spheres[" + std::to_string(i) + "]";
     if (!finite(s.center)) throw std::invalid_argument(name + ".center is not finite");
     if (!(s.radius > 0.0) || !std::isfinite(s.radius))
       throw std::invalid_argument(name + ".radius is invalid: " + std::to_string(s.radius));
   }
-  const Ground& g = forest.ground;
-  if (!std::isfinite(g.z0)) throw std::invalid_argument("Forest.ground.z0 is not finite");
+  const Ground& g = geometry.ground;
+  if (!std::isfinite(g.z0)) throw std::invalid_argument("SceneGeometry.ground.z0 is not finite");
   if (g.rough) {
-    if (g.nx < 2) throw std::invalid_argument("Forest.ground.nx is invalid: " + std::to_string(g.nx));
-    if (g.ny < 2) throw std::invalid_argument("Forest.ground.ny is invalid: " + std::to_string(g.ny));
+    if (g.nx < 2) throw std::invalid_argument("SceneGeometry.ground.nx is invalid: " + std::to_string(g.nx));
+    if (g.ny < 2) throw std::invalid_argument("SceneGeometry.ground.ny is invalid: " + std::to_string(g.ny));
     if (!(g.cell > 0.0) || !std::isfinite(g.cell))
-      throw std::invalid_argument("Forest.ground.cell is invalid: " + std::to_string(g.cell));
+      throw std::invalid_argument("SceneGeometry.ground.cell is invalid: " + std::to_string(g.cell));
     if (g.heights.size() != static_cast<std::size_t>(g.nx) * g.ny)
-      throw std::invalid_argument("Forest.ground.heights has " + std::to_string(g.heights.size()) +
+      throw std::invalid_argument("SceneGeometry.ground.heights has " + std::to_string(g.heights.size()) +
                                   " values, expected nx*ny = " + std::to_string(static_cast<std::size_t>(g.nx) * g.ny));
     for (double h : g.heights)
-      if (!std::isfinite(h)) throw std::invalid_argument("Forest.ground.heights has a non-finite value");
-    if (!g.origin.allFinite()) throw std::invalid_argument("Forest.ground.origin is not finite");
+      if (!std::isfinite(h)) throw std::invalid_argument("SceneGeometry.ground.heights has a non-finite value");
+    if (!g.origin.allFinite()) throw std::invalid_argument("SceneGeometry.ground.origin is not finite");
   }
 }
 
@@ -452,19 +452,19 @@ void add_rough_ground(RTCDevice device, RTCScene scene, const Ground& g, bool hi
 
 }  // namespace
 
-EmbreeScene::EmbreeScene(const Forest& forest, const EmbreeDevice& device, const EmbreeSceneOptions& options)
+EmbreeScene::EmbreeScene(const SceneGeometry& geometry, const EmbreeDevice& device, const EmbreeSceneOptions& options)
     : impl_(std::make_unique<Impl>()) {
   options.validate();
-  validate_forest(forest);
+  validate_geometry(geometry);
   Impl& m = *impl_;
   m.kernels = cone_kernels(resolve_isa(options.kernel_isa));
   m.device = device.state_;
   RTCDevice dev = m.device->device;
-  m.cones = forest.cones;
-  m.sphere_count = forest.spheres.size();
-  m.rough = forest.ground.rough;
-  m.ground_z0 = forest.ground.z0;
-  m.ground_min = m.rough ? round_down(forest.ground.min_height()) - 1e-3 : m.ground_z0;
+  m.cones = geometry.cones;
+  m.sphere_count = geometry.spheres.size();
+  m.rough = geometry.ground.rough;
+  m.ground_z0 = geometry.ground.z0;
+  m.ground_min = m.rough ? round_down(geometry.ground.min_height()) - 1e-3 : m.ground_z0;
 
   for (std::uint32_t i = 0; i < m.cones.size(); ++i) {
     const Cone& c = m.cones[i];
@@ -498,13 +498,13 @@ EmbreeScene::EmbreeScene(const Forest& forest, const EmbreeDevice& device, const
     rtcReleaseGeometry(geom);
     m.device->throw_if_error("EmbreeScene: cone geometry");
   }
-  if (!forest.spheres.empty()) {
+  if (!geometry.spheres.empty()) {
     RTCGeometry geom = rtcNewGeometry(dev, RTC_GEOMETRY_TYPE_SPHERE_POINT);
     auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                                          4 * sizeof(float), forest.spheres.size()));
+                                                          4 * sizeof(float), geometry.spheres.size()));
     if (v != nullptr) {
-      for (std::size_t i = 0; i < forest.spheres.size(); ++i) {
-        const Sphere& s = forest.spheres[i];
+      for (std::size_t i = 0; i < geometry.spheres.size(); ++i) {
+        const Sphere& s = geometry.spheres[i];
         v[4 * i + 0] = static_cast<float>(s.center.x());
         v[4 * i + 1] = static_cast<float>(s.center.y());
         v[4 * i + 2] = static_cast<float>(s.center.z());
@@ -518,7 +518,7 @@ EmbreeScene::EmbreeScene(const Forest& forest, const EmbreeDevice& device, const
     m.device->throw_if_error("EmbreeScene: sphere geometry");
   }
   if (m.rough) {
-    add_rough_ground(dev, m.scene, forest.ground, options.high_quality_bvh, m.ground_geom);
+    add_rough_ground(dev, m.scene, geometry.ground, options.high_quality_bvh, m.ground_geom);
     m.device->throw_if_error("EmbreeScene: ground geometry");
   }
   rtcCommitScene(m.scene);

@@ -1,5 +1,5 @@
 #pragma once
-// A Forest in an Embree BVH, rendered exactly: frustum Cones (trunks,
+// A SceneGeometry in an Embree BVH, rendered exactly: frustum Cones (trunks,
 // branches) are Embree user geometry intersected analytically
 // (ray_frustum.hpp), bushes are Embree's native point spheres (exact
 // ray-sphere), a flat ground is intersected analytically per ray and never
@@ -10,7 +10,7 @@
 // (Curves, e.g. Embree's round or cone curves, are not used: slow, and not
 // exact frustums.)
 //
-// Usage: build an EmbreeScene once per Forest (about 1-3 ms at rho = 0.2, see
+// Usage: build an EmbreeScene once per scene (about 1-3 ms at rho = 0.2, see
 // BM_BuildScene); to cast rays from an origin, reset() a RayCaster to
 // (scene, origin) and call intersect16() (from any number of threads at
 // once: it is const). Rays are 16-ray packets traced with Embree's coherent
@@ -28,7 +28,7 @@
 #include <Eigen/Core>
 
 #include "scenes/embree_device.hpp"
-#include "scenes/forest.hpp"
+#include "scenes/scene_geometry.hpp"
 
 namespace rappids {
 
@@ -57,11 +57,11 @@ struct EmbreeSceneOptions {
 
 class EmbreeScene {
  public:
-  /// Builds the scene (copies what it needs from `forest`; the Forest may be
+  /// Builds the scene (copies what it needs from `geometry`, which may be
   /// destroyed afterwards). Throws std::invalid_argument for a degenerate
   /// shape (|b - a| == 0, radius <= 0, NaN) naming its index, and
   /// std::runtime_error for Embree errors.
-  EmbreeScene(const Forest& forest, const EmbreeDevice& device, const EmbreeSceneOptions& options = {});
+  EmbreeScene(const SceneGeometry& geometry, const EmbreeDevice& device, const EmbreeSceneOptions& options = {});
   ~EmbreeScene();
   EmbreeScene(EmbreeScene&&) noexcept;
   EmbreeScene& operator=(EmbreeScene&&) noexcept;
@@ -99,7 +99,7 @@ enum class HitDetail { kDepth, kFull };
 struct alignas(64) RayHits16 {
   float t[16];               ///< nearest hit t in [0, tmax), +inf if none (or inactive)
   std::uint32_t kind[16];    ///< HitKind
-  std::uint32_t index[16];   ///< index in Forest::cones / Forest::spheres (0 otherwise)
+  std::uint32_t index[16];   ///< index in SceneGeometry::cones / ::spheres (0 otherwise)
 };
 
 /// One hit of a single ray.

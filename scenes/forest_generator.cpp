@@ -108,27 +108,28 @@ Ground generate_ground(const ForestSpec& spec, std::uint64_t seed) {
 Forest generate_forest(const ForestSpec& spec, std::uint64_t seed) {
   spec.validate();
   Forest f;
-  f.area_min = Eigen::Vector2d(0.0, -0.5 * spec.width);
-  f.area_max = Eigen::Vector2d(spec.length, 0.5 * spec.width);
-  f.ground = generate_ground(spec, seed);
+  f.mission.area_min = Eigen::Vector2d(0.0, -0.5 * spec.width);
+  f.mission.area_max = Eigen::Vector2d(spec.length, 0.5 * spec.width);
+  f.geometry.ground = generate_ground(spec, seed);
+  f.mission.ground = f.geometry.ground;
   const Eigen::Vector2d start_xy(0.0, 0.0), goal_xy(spec.goal_distance, 0.0);
-  f.start = Eigen::Vector3d(start_xy.x(), start_xy.y(), f.ground.height(start_xy.x(), start_xy.y()) + spec.flight_height);
-  f.goal = Eigen::Vector3d(goal_xy.x(), goal_xy.y(), f.ground.height(goal_xy.x(), goal_xy.y()) + spec.flight_height);
+  f.mission.start = Eigen::Vector3d(start_xy.x(), start_xy.y(), f.geometry.ground.height(start_xy.x(), start_xy.y()) + spec.flight_height);
+  f.mission.goal = Eigen::Vector3d(goal_xy.x(), goal_xy.y(), f.geometry.ground.height(goal_xy.x(), goal_xy.y()) + spec.flight_height);
   const double area = spec.length * spec.width;
 
   const auto tree_purpose = purpose(SeedPurpose::kTreePositions);
   const std::uint64_t n_trees = Rng(derive_seed({seed, tree_purpose})).poisson(spec.density * area);
   // Upper bound (every candidate kept, most branches): no regrowth while filling.
-  f.cones.reserve(static_cast<std::size_t>(n_trees) * (1u + static_cast<std::size_t>(spec.branch_count.max)));
+  f.geometry.cones.reserve(static_cast<std::size_t>(n_trees) * (1u + static_cast<std::size_t>(spec.branch_count.max)));
   f.trees.reserve(static_cast<std::size_t>(n_trees));
   std::vector<Cone> cones;
   for (std::uint64_t k = 0; k < n_trees; ++k) {
     Rng pos(derive_seed({seed, tree_purpose, k}));
-    const double x = pos.uniform(f.area_min.x(), f.area_max.x());
-    const double y = pos.uniform(f.area_min.y(), f.area_max.y());
+    const double x = pos.uniform(f.mission.area_min.x(), f.mission.area_max.x());
+    const double y = pos.uniform(f.mission.area_min.y(), f.mission.area_max.y());
     Rng shape(derive_seed({seed, purpose(SeedPurpose::kTreeShape), k}));
     cones.clear();
-    make_tree(spec, f.ground, x, y, shape, cones);
+    make_tree(spec, f.geometry.ground, x, y, shape, cones);
     const bool rejected = std::any_of(cones.begin(), cones.end(), [&](const Cone& c) {
       return enters_clearing(c, start_xy, spec.clearing_radius) || enters_clearing(c, goal_xy, spec.clearing_radius);
     });
@@ -136,23 +137,23 @@ Forest generate_forest(const ForestSpec& spec, std::uint64_t seed) {
     TreeInfo info;
     info.index = static_cast<std::uint32_t>(k);
     info.base_xy = Eigen::Vector2d(x, y);
-    info.first_cone = static_cast<std::uint32_t>(f.cones.size());
+    info.first_cone = static_cast<std::uint32_t>(f.geometry.cones.size());
     info.cone_count = static_cast<std::uint32_t>(cones.size());
     f.trees.push_back(info);
-    f.cones.insert(f.cones.end(), cones.begin(), cones.end());
+    f.geometry.cones.insert(f.geometry.cones.end(), cones.begin(), cones.end());
   }
 
   const auto bush_purpose = purpose(SeedPurpose::kBushes);
   const std::uint64_t n_bushes = Rng(derive_seed({seed, bush_purpose})).poisson(spec.bush_density * area);
   for (std::uint64_t k = 0; k < n_bushes; ++k) {
     Rng rng(derive_seed({seed, bush_purpose, k}));
-    const double x = rng.uniform(f.area_min.x(), f.area_max.x());
-    const double y = rng.uniform(f.area_min.y(), f.area_max.y());
+    const double x = rng.uniform(f.mission.area_min.x(), f.mission.area_max.x());
+    const double y = rng.uniform(f.mission.area_min.y(), f.mission.area_max.y());
     const double radius = draw(rng, spec.bush_radius);
     const Eigen::Vector2d xy(x, y);
     if ((xy - start_xy).norm() < spec.clearing_radius + radius || (xy - goal_xy).norm() < spec.clearing_radius + radius)
       continue;
-    f.spheres.push_back(Sphere{Eigen::Vector3d(x, y, f.ground.height(x, y) + spec.bush_lift * radius), radius});
+    f.geometry.spheres.push_back(Sphere{Eigen::Vector3d(x, y, f.geometry.ground.height(x, y) + spec.bush_lift * radius), radius});
   }
   return f;
 }

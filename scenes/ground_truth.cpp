@@ -21,41 +21,43 @@ void check_cone(const Cone& c, std::size_t k) {
   const double L = (c.b - c.a).norm();
   if (!c.a.allFinite() || !c.b.allFinite() || !(L > 0.0) || !std::isfinite(L) || !(c.ra > 0.0) ||
       !(c.rb > 0.0) || !std::isfinite(c.ra) || !std::isfinite(c.rb))
-    throw std::invalid_argument("GroundTruth: Forest.cones[" + std::to_string(k) +
+    throw std::invalid_argument("GroundTruth: SceneGeometry.cones[" + std::to_string(k) +
                                 "] is degenerate (need |b - a| > 0, ra > 0, rb > 0, all finite)");
 }
 
 void check_sphere(const Sphere& s, std::size_t k) {
   if (!s.center.allFinite() || !(s.radius > 0.0) || !std::isfinite(s.radius))
-    throw std::invalid_argument("GroundTruth: Forest.spheres[" + std::to_string(k) +
+    throw std::invalid_argument("GroundTruth: SceneGeometry.spheres[" + std::to_string(k) +
                                 "] is degenerate (need radius > 0, all finite)");
 }
 
 }  // namespace
 
-GroundTruth::GroundTruth(Forest forest, double grid_cell) : forest_(std::move(forest)) {
+GroundTruth::GroundTruth(SceneGeometry geometry, double grid_cell) : geometry_(std::move(geometry)) {
   if (!(grid_cell > 0.0) || !std::isfinite(grid_cell))
     throw std::invalid_argument("GroundTruth: grid_cell must be finite and > 0, got " + std::to_string(grid_cell));
-  cones_.reserve(forest_.cones.size());
-  boxes_.reserve(forest_.cones.size() + forest_.spheres.size());
-  for (std::size_t k = 0; k < forest_.cones.size(); ++k) {
-    check_cone(forest_.cones[k], k);
-    cones_.emplace_back(forest_.cones[k]);
-    boxes_.push_back(cone_aabb(forest_.cones[k]));
+  cones_.reserve(geometry_.cones.size());
+  boxes_.reserve(geometry_.cones.size() + geometry_.spheres.size());
+  for (std::size_t k = 0; k < geometry_.cones.size(); ++k) {
+    check_cone(geometry_.cones[k], k);
+    cones_.emplace_back(geometry_.cones[k]);
+    boxes_.push_back(cone_aabb(geometry_.cones[k]));
   }
-  for (std::size_t k = 0; k < forest_.spheres.size(); ++k) {
-    check_sphere(forest_.spheres[k], k);
-    boxes_.push_back(sphere_aabb(forest_.spheres[k]));
+  for (std::size_t k = 0; k < geometry_.spheres.size(); ++k) {
+    check_sphere(geometry_.spheres[k], k);
+    boxes_.push_back(sphere_aabb(geometry_.spheres[k]));
   }
   std::vector<Box2> boxes2;
   boxes2.reserve(boxes_.size());
   for (const auto& b : boxes_) boxes2.push_back({b.min.head<2>(), b.max.head<2>()});
-  grid_ = XyGrid(boxes2, Box2{forest_.area_min, forest_.area_max}, grid_cell);
+  // The grid covers the shapes (queries elsewhere search from a virtual cell).
+  const Box2 cover = boxes2.empty() ? Box2{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()} : boxes2.front();
+  grid_ = XyGrid(boxes2, cover, grid_cell);
 
-  const Ground& g = forest_.ground;
+  const Ground& g = geometry_.ground;
   if (g.rough) {
     if (g.nx < 2 || g.ny < 2 || g.heights.size() != static_cast<std::size_t>(g.nx) * g.ny || !(g.cell > 0.0))
-      throw std::invalid_argument("GroundTruth: rough Forest.ground needs nx, ny >= 2, cell > 0 and nx*ny heights");
+      throw std::invalid_argument("GroundTruth: rough SceneGeometry.ground needs nx, ny >= 2, cell > 0 and nx*ny heights");
     cell_max_height_.resize(static_cast<std::size_t>(g.nx - 1) * (g.ny - 1));
     for (int j = 0; j + 1 < g.ny; ++j)
       for (int i = 0; i + 1 < g.nx; ++i)
@@ -66,7 +68,7 @@ GroundTruth::GroundTruth(Forest forest, double grid_cell) : forest_(std::move(fo
 }
 
 double GroundTruth::ground_distance(const Eigen::Vector3d& p) const {
-  const Ground& g = forest_.ground;
+  const Ground& g = geometry_.ground;
   if (!g.rough) return std::max(p.z() - g.z0, 0.0);
   if (p.z() <= g.height(p.x(), p.y())) return 0.0;
   // Upper bound: the mesh point above/below p's xy clamped onto the grid.
@@ -107,7 +109,7 @@ void GroundTruth::nearest_shape(const Eigen::Vector3d& p, NearestSurface& out) c
       if (d < out.distance) out = {d, SurfaceKind::kCone, id};
     } else {
       const auto k = static_cast<std::uint32_t>(id - n_cones);
-      const double d = sphere_distance(forest_.spheres[k], p);
+      const double d = sphere_distance(geometry_.spheres[k], p);
       if (d < out.distance) out = {d, SurfaceKind::kSphere, k};
     }
   });

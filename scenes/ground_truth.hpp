@@ -1,6 +1,6 @@
 #pragma once
-// Ground truth of a scene: exact distances from points to the analytic
-// shapes of a Forest (frustum cones with flat caps, spheres, the ground) and
+// Ground truth of a scene: exact distances from points to the solids of a
+// SceneGeometry (frustum cones with flat caps, spheres, the ground) and
 // the first contact of a sphere swept along a path. Only the metrics use
 // this; planners never see it.
 //
@@ -17,7 +17,7 @@
 
 #include <Eigen/Core>
 
-#include "scenes/forest.hpp"
+#include "scenes/scene_geometry.hpp"
 #include "scenes/shape_distance.hpp"
 #include "scenes/spatial_grid.hpp"
 
@@ -25,8 +25,8 @@ namespace rappids {
 
 enum class SurfaceKind { kNone, kCone, kSphere, kGround };
 
-/// The nearest surface to a point: kind, index into Forest::cones or
-/// Forest::spheres (0 for the ground or none) and distance [m].
+/// The nearest surface to a point: kind, index into SceneGeometry::cones
+/// or SceneGeometry::spheres (0 for the ground or none) and distance [m].
 struct NearestSurface {
   double distance = 0.0;
   SurfaceKind kind = SurfaceKind::kNone;
@@ -38,15 +38,15 @@ class GroundTruth {
   /// A path through space: position [m] in W at time t [s].
   using PathFn = std::function<Eigen::Vector3d(double)>;
 
-  /// Keeps its own copy of `forest` (pass an rvalue to move it in), so the
-  /// GroundTruth stays valid after the caller's Forest is gone. The shapes
+  /// Keeps its own copy of `geometry` (pass an rvalue to move it in), so
+  /// the GroundTruth stays valid after the caller's copy is gone. The shapes
   /// are indexed in a uniform xy grid of square cells of side `grid_cell`
   /// [m] (> 0; 1 m suits trunks and branches of the default ForestSpec).
   /// Throws std::invalid_argument for degenerate shapes (|b - a| = 0,
   /// radius <= 0, non-finite values) or a bad grid_cell.
-  explicit GroundTruth(Forest forest, double grid_cell = 1.0);
+  explicit GroundTruth(SceneGeometry geometry, double grid_cell = 1.0);
 
-  const Forest& forest() const { return forest_; }
+  const SceneGeometry& geometry() const { return geometry_; }
 
   /// Distance [m] from p_W to the nearest surface (trees, bushes, ground);
   /// 0 inside a shape or below the ground. p_W must be finite with
@@ -90,7 +90,7 @@ class GroundTruth {
   void nearest_shape(const Eigen::Vector3d& p, NearestSurface& out) const;
   double ground_distance(const Eigen::Vector3d& p) const;
 
-  Forest forest_;
+  SceneGeometry geometry_;
   std::vector<PreparedCone> cones_;
   std::vector<Aabb3> boxes_;   // cones first, then spheres
   XyGrid grid_;

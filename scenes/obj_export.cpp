@@ -92,10 +92,10 @@ void append_sphere_mesh(const Sphere& s, int slices, int stacks, TriangleMesh& m
 }
 
 void append_ground_mesh(const Forest& forest, double margin, TriangleMesh& mesh) {
-  const Ground& g = forest.ground;
+  const Ground& g = forest.geometry.ground;
   const std::uint32_t base = index_of_next(mesh);
   if (!g.rough) {
-    const Eigen::Vector2d lo = forest.area_min.array() - margin, hi = forest.area_max.array() + margin;
+    const Eigen::Vector2d lo = forest.mission.area_min.array() - margin, hi = forest.mission.area_max.array() + margin;
     mesh.vertices.push_back({lo.x(), lo.y(), g.z0});
     mesh.vertices.push_back({hi.x(), lo.y(), g.z0});
     mesh.vertices.push_back({hi.x(), hi.y(), g.z0});
@@ -131,22 +131,22 @@ void write_obj(const Forest& forest, const std::string& path, const ObjOptions& 
     mesh.triangles.clear();
   };
   std::fprintf(out, "# rappids-bench forest: %zu trees, %zu cones, %zu bushes; metres, z up\n",
-               forest.trees.size(), forest.cones.size(), forest.spheres.size());
-  std::vector<bool> in_tree(forest.cones.size(), false);
+               forest.trees.size(), forest.geometry.cones.size(), forest.geometry.spheres.size());
+  std::vector<bool> in_tree(forest.geometry.cones.size(), false);
   for (const auto& t : forest.trees) {
-    for (std::uint32_t c = t.first_cone; c < t.first_cone + t.cone_count && c < forest.cones.size(); ++c) {
-      append_cone_mesh(forest.cones[c], options.cone_sides, mesh);
+    for (std::uint32_t c = t.first_cone; c < t.first_cone + t.cone_count && c < forest.geometry.cones.size(); ++c) {
+      append_cone_mesh(forest.geometry.cones[c], options.cone_sides, mesh);
       in_tree[c] = true;
     }
     flush("tree_" + std::to_string(t.index));
   }
-  for (std::size_t c = 0; c < forest.cones.size(); ++c) {  // cones not listed in any tree
+  for (std::size_t c = 0; c < forest.geometry.cones.size(); ++c) {  // cones not listed in any tree
     if (in_tree[c]) continue;
-    append_cone_mesh(forest.cones[c], options.cone_sides, mesh);
+    append_cone_mesh(forest.geometry.cones[c], options.cone_sides, mesh);
     flush("cone_" + std::to_string(c));
   }
-  for (std::size_t k = 0; k < forest.spheres.size(); ++k) {
-    append_sphere_mesh(forest.spheres[k], options.sphere_slices, options.sphere_stacks, mesh);
+  for (std::size_t k = 0; k < forest.geometry.spheres.size(); ++k) {
+    append_sphere_mesh(forest.geometry.spheres[k], options.sphere_slices, options.sphere_stacks, mesh);
     flush("bush_" + std::to_string(k));
   }
   if (options.ground) {

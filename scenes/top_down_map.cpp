@@ -92,8 +92,8 @@ void TopDownMapOptions::validate() const {
 TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
                         const std::vector<Eigen::Vector3d>& path) {
   options.validate();
-  const Eigen::Vector2d lo = forest.area_min.array() - options.margin;
-  const Eigen::Vector2d hi = forest.area_max.array() + options.margin;
+  const Eigen::Vector2d lo = forest.mission.area_min.array() - options.margin;
+  const Eigen::Vector2d hi = forest.mission.area_max.array() + options.margin;
   const double ppm = options.pixels_per_metre;
   const double w = std::ceil((hi.x() - lo.x()) * ppm), h = std::ceil((hi.y() - lo.y()) * ppm);
   if (!(w >= 1.0 && h >= 1.0 && w * h <= 1e8))
@@ -105,9 +105,9 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
   map.image = RgbImage(static_cast<int>(w), static_cast<int>(h), MapColours::kOutside);
 
   // Ground inside the area; rough ground shaded by height (darker = lower).
-  const Ground& g = forest.ground;
+  const Ground& g = forest.geometry.ground;
   const double g_lo = g.min_height(), g_span = std::max(g.max_height() - g_lo, 1e-9);
-  for_pixels_in(map, forest.area_min, forest.area_max, [&](int col, int row) {
+  for_pixels_in(map, forest.mission.area_min, forest.mission.area_max, [&](int col, int row) {
     Rgb c = MapColours::kGround;
     if (g.rough) {
       const Eigen::Vector2d xy = map.pixel_centre(col, row);
@@ -118,8 +118,8 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
   });
   // Area outline, one pixel wide.
   {
-    const Eigen::Vector2d p0 = map.to_pixel({forest.area_min.x(), forest.area_max.y()});
-    const Eigen::Vector2d p1 = map.to_pixel({forest.area_max.x(), forest.area_min.y()});
+    const Eigen::Vector2d p0 = map.to_pixel({forest.mission.area_min.x(), forest.mission.area_max.y()});
+    const Eigen::Vector2d p1 = map.to_pixel({forest.mission.area_max.x(), forest.mission.area_min.y()});
     const int c0 = std::clamp(static_cast<int>(std::lround(p0.x())), 0, map.image.width - 1);
     const int c1 = std::clamp(static_cast<int>(std::lround(p1.x())) - 1, 0, map.image.width - 1);
     const int r0 = std::clamp(static_cast<int>(std::lround(p0.y())), 0, map.image.height - 1);
@@ -128,22 +128,22 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
     for (int row = r0; row <= r1; ++row) { map.image.set(c0, row, MapColours::kOutline); map.image.set(c1, row, MapColours::kOutline); }
   }
   if (options.show_clearings && options.clearing_radius > 0.0) {
-    draw_world_disc(map, forest.start.head<2>(), options.clearing_radius, MapColours::kClearing);
-    draw_world_disc(map, forest.goal.head<2>(), options.clearing_radius, MapColours::kClearing);
+    draw_world_disc(map, forest.mission.start.head<2>(), options.clearing_radius, MapColours::kClearing);
+    draw_world_disc(map, forest.mission.goal.head<2>(), options.clearing_radius, MapColours::kClearing);
   }
-  for (const auto& s : forest.spheres) draw_world_disc(map, s.center.head<2>(), s.radius, MapColours::kBush);
+  for (const auto& s : forest.geometry.spheres) draw_world_disc(map, s.center.head<2>(), s.radius, MapColours::kBush);
   // Branches under trunks: every cone that is not the first of its tree.
-  std::vector<bool> is_trunk(forest.cones.size(), false);
+  std::vector<bool> is_trunk(forest.geometry.cones.size(), false);
   for (const auto& t : forest.trees)
     if (t.cone_count > 0 && t.first_cone < is_trunk.size()) is_trunk[t.first_cone] = true;
-  for (std::size_t k = 0; k < forest.cones.size(); ++k)
-    if (!is_trunk[k]) draw_cone(map, forest.cones[k], MapColours::kBranch);
-  for (std::size_t k = 0; k < forest.cones.size(); ++k)
-    if (is_trunk[k]) draw_cone(map, forest.cones[k], MapColours::kTrunk);
+  for (std::size_t k = 0; k < forest.geometry.cones.size(); ++k)
+    if (!is_trunk[k]) draw_cone(map, forest.geometry.cones[k], MapColours::kBranch);
+  for (std::size_t k = 0; k < forest.geometry.cones.size(); ++k)
+    if (is_trunk[k]) draw_cone(map, forest.geometry.cones[k], MapColours::kTrunk);
   if (!path.empty()) draw_path(map, path);
   const double marker_px = std::max(3.0, 0.3 * ppm);  // markers on top of the path
-  draw_disc(map, forest.start.head<2>(), marker_px, MapColours::kStart);
-  draw_disc(map, forest.goal.head<2>(), marker_px, MapColours::kGoal);
+  draw_disc(map, forest.mission.start.head<2>(), marker_px, MapColours::kStart);
+  draw_disc(map, forest.mission.goal.head<2>(), marker_px, MapColours::kGoal);
   return map;
 }
 

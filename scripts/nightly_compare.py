@@ -41,7 +41,7 @@ import sys
 EXIT_OK, EXIT_REGRESSION, EXIT_BAD_INPUT = 0, 1, 2
 
 # Timing fields of an episode record: they differ run to run by nature.
-RECORD_TIMING_FIELDS = ("latency_cpu_s",)
+RECORD_TIMING_FIELDS = ("latency_cpu_s", "planner_stage_wall_s")
 FRAME_TIMING_FIELDS = ("latency_cpu_s", "latency_wall_s")
 
 # Both samples at most this size: exact p-value by enumeration.

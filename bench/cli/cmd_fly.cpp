@@ -43,7 +43,8 @@ void run_fly(const FlyOptions& o) {
   config.validate();
 
   const EmbreeDevice device;
-  const World world(generate_forest(spec, o.scene.seed), device);
+  const Forest forest = generate_forest(spec, o.scene.seed);
+  const World world(forest, device);
   EpisodeIdentity id;
   id.suite = "fly";
   id.variant = variant.name;
@@ -56,9 +57,9 @@ void run_fly(const FlyOptions& o) {
   std::filesystem::create_directories(dir);
   const EpisodeScene scene{o.scene.family, o.scene.seed, spec};
   const nlohmann::json j =
-      episode_file_json(o.command_line, scene, variant, config, world.forest(), to_json(out.record));
+      episode_file_json(o.command_line, scene, variant, config, forest, to_json(out.record));
   write_text_file_atomic((dir / "episode.json").string(), j.dump() + "\n");
-  write_path_map_png(dir / "path_map.png", world.forest(), out.record.frames, spec.clearing_radius);
+  write_path_map_png(dir / "path_map.png", forest, out.record.frames, spec.clearing_radius);
 
   const EpisodeRecord& r = out.record;
   std::cout << "fly: " << variant.name << " in " << o.scene.family << " seed " << o.scene.seed << ": "

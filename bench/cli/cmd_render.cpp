@@ -118,8 +118,8 @@ std::vector<Pose> line_poses(const Forest& forest, int n) {
   for (int i = 0; i < n; ++i) {
     const double s = n == 1 ? 0.0 : static_cast<double>(i) / (n - 1);
     Pose pose;
-    pose.p = forest.start + s * (forest.goal - forest.start);
-    pose.p.z() = forest.ground.height(pose.p.x(), pose.p.y()) + 1.0;
+    pose.p = forest.mission.start + s * (forest.mission.goal - forest.mission.start);
+    pose.p.z() = forest.geometry.ground.height(pose.p.x(), pose.p.y()) + 1.0;
     poses.push_back(pose);
   }
   return poses;
@@ -179,7 +179,7 @@ void run_render(const RenderOptions& o) {
   const double generate_ms = elapsed_ms(t_build);
   const auto t_bvh = std::chrono::steady_clock::now();
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   const double bvh_ms = elapsed_ms(t_bvh);
   if (poses.empty()) poses = line_poses(forest, o.line);
 
@@ -223,10 +223,10 @@ void run_render(const RenderOptions& o) {
                 {"seed", o.scene.seed},
                 {"spec", forest_spec_to_json(spec)},
                 {"tree_count", forest.trees.size()},
-                {"cone_count", forest.cones.size()},
-                {"bush_count", forest.spheres.size()},
-                {"start", vec3(forest.start)},
-                {"goal", vec3(forest.goal)}};
+                {"cone_count", forest.geometry.cones.size()},
+                {"bush_count", forest.geometry.spheres.size()},
+                {"start", vec3(forest.mission.start)},
+                {"goal", vec3(forest.mission.goal)}};
   j["camera"] = {{"width", K.width},
                  {"height", K.height},
                  {"fx", K.fx},

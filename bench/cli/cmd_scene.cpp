@@ -59,17 +59,17 @@ void run_scene(const SceneOptions& o) {
   j["seed"] = o.scene.seed;
   j["spec"] = forest_spec_to_json(spec);
   j["scene"] = {{"tree_count", forest.trees.size()},
-                {"cone_count", forest.cones.size()},
-                {"bush_count", forest.spheres.size()},
-                {"area_min", {forest.area_min.x(), forest.area_min.y()}},
-                {"area_max", {forest.area_max.x(), forest.area_max.y()}},
-                {"start", vec3(forest.start)},
-                {"goal", vec3(forest.goal)}};
+                {"cone_count", forest.geometry.cones.size()},
+                {"bush_count", forest.geometry.spheres.size()},
+                {"area_min", {forest.mission.area_min.x(), forest.mission.area_min.y()}},
+                {"area_max", {forest.mission.area_max.x(), forest.mission.area_max.y()}},
+                {"start", vec3(forest.mission.start)},
+                {"goal", vec3(forest.mission.goal)}};
   j["files"] = files;
   j["provenance"] = provenance(o.command_line);
   write_text_file_atomic((dir / "scene.json").string(), j.dump(2) + "\n");
   std::cout << "scene: " << o.scene.family << " seed " << o.scene.seed << ": " << forest.trees.size() << " trees, "
-            << forest.spheres.size() << " bushes -> " << dir.string() << "\n";
+            << forest.geometry.spheres.size() << " bushes -> " << dir.string() << "\n";
 }
 
 

@@ -1,6 +1,6 @@
 #pragma once
 // One closed-loop episode: the simulated vehicle flies through a World with
-// the planner in a receding-horizon loop (DESIGN.md sections 5-7).
+// the planner in a receding-horizon loop (docs/DESIGN.md sections 6-7).
 //
 // Loop, at the control rate (100 Hz): when a depth frame is due (camera
 // rate), render it at the true pose; the planner runs on it from the current
@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "bench/harness/episode_config.hpp"
+#include "bench/harness/episode_observer.hpp"
 #include "bench/harness/world.hpp"
 #include "metrics/records.hpp"
 #include "planners/strategy_registry.hpp"
@@ -44,30 +45,28 @@ struct EpisodeIdentity {
   std::uint64_t episode_seed = 0;  ///< seeds the vehicle's noise, the camera noise, the planner's sampling
 };
 
-/// A true state sample at the physics rate (optional output, for tests and plots).
-struct PathSample {
-  double t_s = 0;
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();
-};
-
-/// Thread CPU time spent in each stage of the loop [s] (optional output).
+/// Thread CPU time spent in each stage of the loop [s].
 struct EpisodeStageTimes {
   double render_s = 0, plan_s = 0, control_s = 0, physics_s = 0, ground_truth_s = 0;
   long frames = 0;         ///< depth frames rendered
   long control_steps = 0;  ///< control updates
+  EpisodeStageTimes& operator+=(const EpisodeStageTimes& o);
 };
 
 struct EpisodeOptions {
   /// Replaces the planner: the vehicle tracks this body trajectory in W from
   /// t = 0 (tests: a straight line into a trunk).
   std::optional<Trajectory> scripted_W;
-  bool record_path = false;  ///< fill EpisodeOutput::path at the physics rate
-  EpisodeStageTimes* stage_times = nullptr;  ///< if set, accumulates the loop's stage times
+  /// Watch the episode (episode_observer.hpp); not owned, must outlive the
+  /// call. They see the flight, they cannot change it.
+  std::vector<EpisodeObserver*> observers;
+  /// Measure EpisodeOutput::stage_times (a few clock reads per physics step).
+  bool measure_stage_times = false;
 };
 
 struct EpisodeOutput {
   EpisodeRecord record;
-  std::vector<PathSample> path;
+  EpisodeStageTimes stage_times;  ///< zeros unless options.measure_stage_times
 };
 
 /// Runs one episode; deterministic for the same inputs. Throws on invalid

@@ -11,7 +11,7 @@
 namespace rappids {
 
 /// The flight task and its loop timing. Defaults: the paper's experiment
-/// (DESIGN.md section 7): start hovering at the forest's start (1 m above
+/// (docs/DESIGN.md section 7): start hovering at the forest's start (1 m above
 /// the ground at the forest edge), goal 30 m ahead, planning radius 0.6 m in
 /// the planner config, physical radius 0.3 m here.
 struct EpisodeSettings {

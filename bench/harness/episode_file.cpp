@@ -9,18 +9,18 @@ namespace rappids {
 
 nlohmann::json forest_json(const Forest& f) {
   nlohmann::json cones = nlohmann::json::array();
-  for (const Cone& c : f.cones)
+  for (const Cone& c : f.geometry.cones)
     cones.push_back({c.a.x(), c.a.y(), c.a.z(), c.b.x(), c.b.y(), c.b.z(), c.ra, c.rb});
   nlohmann::json spheres = nlohmann::json::array();
-  for (const Sphere& s : f.spheres) spheres.push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
+  for (const Sphere& s : f.geometry.spheres) spheres.push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
   return {{"cones_columns", {"ax", "ay", "az", "bx", "by", "bz", "ra", "rb"}},
           {"cones", cones},
           {"spheres_columns", {"x", "y", "z", "r"}},
           {"spheres", spheres},
-          {"area_min", {f.area_min.x(), f.area_min.y()}},
-          {"area_max", {f.area_max.x(), f.area_max.y()}},
-          {"start", {f.start.x(), f.start.y(), f.start.z()}},
-          {"goal", {f.goal.x(), f.goal.y(), f.goal.z()}}};
+          {"area_min", {f.mission.area_min.x(), f.mission.area_min.y()}},
+          {"area_max", {f.mission.area_max.x(), f.mission.area_max.y()}},
+          {"start", {f.mission.start.x(), f.mission.start.y(), f.mission.start.z()}},
+          {"goal", {f.mission.goal.x(), f.mission.goal.y(), f.mission.goal.z()}}};
 }
 
 nlohmann::json episode_file_json(const std::string& command_line, const EpisodeScene& scene,

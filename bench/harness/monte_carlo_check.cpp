@@ -389,20 +389,20 @@ CheckScene make_check_scene(CheckSceneSource source, const MonteCarloCheckConfig
   }
   const ForestSpec spec = ForestSpec::preset(config.forest.preset);
   out.forest_seed = derive_seed({config.seed, tag, idx, kForest});
-  const GroundTruth truth(generate_forest(spec, out.forest_seed));
+  const GroundTruth truth(generate_forest(spec, out.forest_seed).geometry);
   Rng rng(derive_seed({config.seed, tag, idx, kPose}));
   Eigen::Vector3d p_WB = Eigen::Vector3d::Zero();
   bool ok = false;
   for (int attempt = 0; attempt < 10000 && !ok; ++attempt) {
     const double x = rng.uniform(config.forest.x_min, config.forest.x_max);
     const double y = rng.uniform(-config.forest.y_half, config.forest.y_half);
-    p_WB = Eigen::Vector3d(x, y, truth.forest().ground.height(x, y) + config.forest.body_height);
+    p_WB = Eigen::Vector3d(x, y, truth.geometry().ground.height(x, y) + config.forest.body_height);
     ok = truth.clearance(p_WB) >= config.forest.min_clearance;
   }
   if (!ok) throw std::runtime_error("make_check_scene: no pose with the required clearance in forest scene " +
                                     std::to_string(index));
   const EmbreeDevice device;
-  const EmbreeScene scene(truth.forest(), device);
+  const EmbreeScene scene(truth.geometry(), device);
   DepthCameraSpec cam_spec;
   cam_spec.intrinsics = config.intrinsics;
   DepthCamera camera(cam_spec);
@@ -501,7 +501,7 @@ BudgetCheckResult run_budget_check(CheckSceneSource source, const MonteCarloChec
       const PlanResult res = planners[k]->plan(in);
       r.candidates[k].push_back(res.candidates);
       r.pyramids[k].push_back(res.pyramids_built);
-      r.found[k] += res.found ? 1 : 0;
+      r.found[k] += res.found() ? 1 : 0;
     }
   }
   return r;

@@ -45,6 +45,7 @@ std::vector<nlohmann::json> sorted_by_key(std::vector<nlohmann::json> records) {
 
 nlohmann::json deterministic_view(nlohmann::json record) {
   record.erase("latency_cpu_s");
+  record.erase("planner_stage_wall_s");
   if (record.contains("frames")) {
     for (auto& f : record["frames"]) {
       f.erase("latency_cpu_s");

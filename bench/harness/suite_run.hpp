@@ -11,7 +11,8 @@
 //                    shard is complete
 //   frames.csv.gz    every frame of every episode (pandas.read_csv reads it)
 //   summary.json, summary.csv, tables.md, tables.tex   (metrics/report.hpp)
-// Records are deterministic except the measured timings (planner latency);
+// Records are deterministic except the measured timings (planner latency,
+// planner stage times);
 // deterministic_view() strips those for comparisons.
 #include <filesystem>
 #include <string>

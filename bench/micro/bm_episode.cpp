@@ -21,7 +21,7 @@ void BM_EpisodeLoop(benchmark::State& state) {
   const EpisodeConfig config = paper_variant().apply(EpisodeConfig{});
   EpisodeStageTimes stages;
   EpisodeOptions options;
-  options.stage_times = &stages;
+  options.measure_stage_times = true;
   double sim_time = 0;
   std::uint64_t seed = 1;
   for (auto _ : state) {
@@ -29,6 +29,7 @@ void BM_EpisodeLoop(benchmark::State& state) {
     id.episode_seed = seed++;
     const EpisodeOutput out = run_episode(world, config, id, registry, options);
     sim_time += out.record.end_time_s;
+    stages += out.stage_times;
     benchmark::DoNotOptimize(out.record.path_length_m);
   }
   const double n = static_cast<double>(stages.frames);

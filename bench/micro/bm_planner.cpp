@@ -211,7 +211,7 @@ void run_plan_frame(benchmark::State& state, bool eager) {
   in.gravity_C = Eigen::Vector3d(0, 9.81, 0);
   long n = 0, frames = 0, found = 0, pyramids = 0, failed = 0;
   double inflate_s = 0;
-  std::array<long, kNumCandidateStatuses> st{};
+  StatusCounts st;
   int s = 0;
   for (auto _ : state) {
     in.depth = &sc[s].img;
@@ -220,18 +220,18 @@ void run_plan_frame(benchmark::State& state, bool eager) {
     in.seed = static_cast<std::uint64_t>(frames);
     const PlanResult r = planner.plan(in);
     n += r.candidates;
-    found += r.found;
+    found += r.found() ? 1 : 0;
     pyramids += r.pyramids_built;
-    for (int i = 0; i < kNumCandidateStatuses; ++i) st[i] += r.status_counts[i];
+    st += r.status;
     failed += planner.collision_checker().stats().inflation_failures;
-    inflate_s += r.pyramid_time_s;
+    inflate_s += r.times.pyramid_s;
     ++frames;
     s = (s + 1) % kScenes;
   }
   state.counters["trajectories"] = static_cast<double>(n) / frames;
   state.counters["found"] = static_cast<double>(found) / frames;
   state.counters["pyramids"] = static_cast<double>(pyramids) / frames;
-  state.counters["collision_checks"] = static_cast<double>(st[3] + st[4]) / frames;
+  state.counters["collision_checks"] = static_cast<double>(st.in_collision + st.collision_free) / frames;
   state.counters["failed_inflations"] = static_cast<double>(failed) / frames;
   state.counters["inflate_ms"] = inflate_s * 1e3 / frames;
 }

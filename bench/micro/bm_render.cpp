@@ -33,7 +33,7 @@ std::vector<Eigen::Isometry3d> line_poses(const Forest& forest, int n) {
   std::vector<Eigen::Isometry3d> poses;
   for (int i = 0; i < n; ++i) {
     Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = forest.start + (forest.goal - forest.start) * (static_cast<double>(i) / n);
+    X.translation() = forest.mission.start + (forest.mission.goal - forest.mission.start) * (static_cast<double>(i) / n);
     poses.push_back(X);
   }
   return poses;
@@ -43,7 +43,7 @@ void run_render(benchmark::State& state, const ForestSpec& spec, int threads, De
                 const EmbreeSceneOptions& options = {}) {
   const Forest forest = generate_forest(spec, 7);
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device, options);
+  const EmbreeScene scene(forest.geometry, device, options);
   DepthCameraSpec cam_spec;
   cam_spec.threads = threads;
   cam_spec.noise.kind = noise;
@@ -60,7 +60,7 @@ void run_render(benchmark::State& state, const ForestSpec& spec, int threads, De
   state.counters["Mrays/s"] = benchmark::Counter(rays * 1e-6 * static_cast<double>(state.iterations()),
                                                  benchmark::Counter::kIsRate);
   state.counters["trees"] = static_cast<double>(forest.trees.size());
-  state.counters["cones"] = static_cast<double>(forest.cones.size());
+  state.counters["cones"] = static_cast<double>(forest.geometry.cones.size());
 }
 
 void BM_RenderDepth(benchmark::State& state) {
@@ -88,7 +88,7 @@ void BM_RenderDepthIsa(benchmark::State& state) {
   options.kernel_isa = std::vector<std::string>{"sse2", "avx2", "avx512"}.at(static_cast<std::size_t>(state.range(0)));
   try {
     const EmbreeDevice device;
-    const EmbreeScene probe(Forest{}, device, options);
+    const EmbreeScene probe(SceneGeometry{}, device, options);
   } catch (const std::invalid_argument&) {
     state.SkipWithError("kernel ISA not supported by this CPU");
     return;
@@ -111,7 +111,7 @@ void BM_BuildScene(benchmark::State& state) {
   std::uint64_t seed = 1;
   for (auto _ : state) {
     const Forest forest = generate_forest(spec, seed++);
-    const EmbreeScene scene(forest, device);
+    const EmbreeScene scene(forest.geometry, device);
     benchmark::DoNotOptimize(scene.cone_segment_count());
   }
 }

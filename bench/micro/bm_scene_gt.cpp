@@ -20,7 +20,7 @@ void BM_GenerateForest(benchmark::State& state) {
   for (auto _ : state) {
     const Forest f = generate_forest(spec, seed++ % 16);
     trees += f.trees.size();
-    benchmark::DoNotOptimize(f.cones.data());
+    benchmark::DoNotOptimize(f.geometry.cones.data());
   }
   state.counters["trees"] = benchmark::Counter(static_cast<double>(trees) / static_cast<double>(state.iterations()));
 }
@@ -31,7 +31,7 @@ void BM_GenerateForestRoughGround(benchmark::State& state) {
   spec.density = 0.2;
   spec.rough_ground = true;
   std::uint64_t seed = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(generate_forest(spec, seed++ % 16).cones.data());
+  for (auto _ : state) benchmark::DoNotOptimize(generate_forest(spec, seed++ % 16).geometry.cones.data());
 }
 BENCHMARK(BM_GenerateForestRoughGround)->Unit(benchmark::kMicrosecond);
 
@@ -40,7 +40,7 @@ void BM_Clearance(benchmark::State& state) {
   ForestSpec spec;
   spec.density = 0.2;
   spec.rough_ground = state.range(0) != 0;
-  const GroundTruth gt(generate_forest(spec, 1));
+  const GroundTruth gt(generate_forest(spec, 1).geometry);
   Rng rng(7);
   std::vector<Eigen::Vector3d> points(4096);
   for (auto& p : points) p = Eigen::Vector3d(rng.uniform(0.0, 40.0), rng.uniform(-10.0, 10.0), rng.uniform(0.5, 3.0));
@@ -58,7 +58,7 @@ BENCHMARK(BM_Clearance)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);
 void BM_FirstContact(benchmark::State& state) {
   ForestSpec spec;
   spec.density = 0.2;
-  const GroundTruth gt(generate_forest(spec, 1));
+  const GroundTruth gt(generate_forest(spec, 1).geometry);
   struct Path { Eigen::Vector3d p0, v; double amp, w; };
   Rng rng(11);
   std::vector<Path> paths(64);

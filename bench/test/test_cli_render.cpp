@@ -114,15 +114,15 @@ TEST_F(CliRender, WritesDepthPngsMatchingTheLibraryAndJson) {
   // Frame 1 is at the goal end of the line; re-render it with the library.
   const Forest forest = generate_forest(ForestSpec::preset("dense"), 4);
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCamera camera;
   for (int i = 0; i < 2; ++i) {
     const nlohmann::json& f = j.at("frames").at(i);
     const DepthImage png = read_png_gray16((out / f.at("file").get<std::string>()).string());
     EXPECT_TRUE(fs::exists(out / f.at("preview").get<std::string>()));
     Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
-    const Eigen::Vector3d p = (i == 0 ? forest.start : forest.goal);
-    X_WB.translation() = Eigen::Vector3d(p.x(), p.y(), forest.ground.height(p.x(), p.y()) + 1.0);
+    const Eigen::Vector3d p = (i == 0 ? forest.mission.start : forest.mission.goal);
+    X_WB.translation() = Eigen::Vector3d(p.x(), p.y(), forest.geometry.ground.height(p.x(), p.y()) + 1.0);
     EXPECT_NEAR(f.at("position").at(0).get<double>(), X_WB.translation().x(), 1e-9);
     const DepthImage expected = camera.render(scene, X_WB, 0);
     EXPECT_EQ(png.mm, expected.mm) << "frame " << i;

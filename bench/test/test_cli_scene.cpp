@@ -83,7 +83,7 @@ TEST_F(CliScene, WritesObjMapAndJson) {
   spec.bush_density = j.at("spec").at("bush_density").get<double>();
   const Forest f = generate_forest(spec, 2);
   EXPECT_EQ(j.at("scene").at("tree_count"), f.trees.size());
-  EXPECT_EQ(j.at("scene").at("bush_count"), f.spheres.size());
+  EXPECT_EQ(j.at("scene").at("bush_count"), f.geometry.spheres.size());
   for (const char* key : {"git_commit", "compiler", "compiler_flags", "host", "time_utc"})
     EXPECT_FALSE(j.at("provenance").at(key).get<std::string>().empty()) << key;
 }

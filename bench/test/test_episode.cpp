@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "bench/harness/episode.hpp"
+#include "bench/harness/path_recorder.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "bench/harness/variant.hpp"
 #include "metrics/records.hpp"
@@ -17,16 +18,16 @@ namespace {
 
 Forest single_trunk_forest(double trunk_x, double radius) {
   Forest f;
-  f.area_min = {0, -10};
-  f.area_max = {40, 10};
-  f.start = {0, 0, 1};
-  f.goal = {30, 0, 1};
+  f.mission.area_min = {0, -10};
+  f.mission.area_max = {40, 10};
+  f.mission.start = {0, 0, 1};
+  f.mission.goal = {30, 0, 1};
   Cone c;
   c.a = {trunk_x, 0, -0.5};
   c.b = {trunk_x, 0, 10};
   c.ra = radius;
   c.rb = radius;
-  f.cones.push_back(c);
+  f.geometry.cones.push_back(c);
   TreeInfo t;
   t.base_xy = {trunk_x, 0};
   t.first_cone = 0;
@@ -48,21 +49,23 @@ TEST(Episode, ScriptedFlightIntoATrunkCollidesWhenTheTruePathTouchesIt) {
   EpisodeConfig cfg = test_config(paper_variant());
   EpisodeOptions opt;
   opt.scripted_W = Trajectory({0, 0, 1}, {0, 0, 0}, {0, 0, 0}, {14, 0, 1}, 7.0);
-  opt.record_path = true;
+  PathRecorder recorder;
+  opt.observers.push_back(&recorder);
   const EpisodeOutput out = run_episode(world, cfg, EpisodeIdentity{}, make_builtin_strategy_registry(), opt);
+  const std::vector<PathSample>& path = recorder.path();
   ASSERT_EQ(out.record.end, EpisodeEnd::kCollision) << out.record.end_message;
   const double r = cfg.settings.physical_radius_m;
   // Brute force on the flown path: the first physics sample closer than r
   // (the contact search resolves 1 mm, as GroundTruth::first_contact documents).
   std::size_t i = 0;
-  while (i < out.path.size() && world.truth.clearance(out.path[i].p_W) >= r + 1e-3) ++i;
-  ASSERT_LT(i, out.path.size());
+  while (i < path.size() && world.truth.clearance(path[i].p_W) >= r + 1e-3) ++i;
+  ASSERT_LT(i, path.size());
   const double dt = cfg.vehicle.physics_dt_s;
-  const double t_before = i > 0 ? out.path[i - 1].t_s : 0.0;
+  const double t_before = i > 0 ? path[i - 1].t_s : 0.0;
   EXPECT_GE(out.record.end_time_s, t_before - dt);
-  EXPECT_LE(out.record.end_time_s, out.path[i].t_s + dt);
+  EXPECT_LE(out.record.end_time_s, path[i].t_s + dt);
   // And geometrically: contact where the axis distance is trunk radius + r.
-  const Eigen::Vector3d p = out.path[i].p_W;
+  const Eigen::Vector3d p = path[i].p_W;
   const double axis_distance = std::hypot(p.x() - trunk_x, p.y());
   EXPECT_NEAR(axis_distance, trunk_r + r, 0.01);
   std::cout << "collision at t = " << out.record.end_time_s << " s; " << out.record.end_message << "\n";

@@ -165,8 +165,8 @@ void run_case(const Case& cs, Stats& st) {
   PyramidCollisionChecker checker(cs.cfg);
   for (int f = 0; f < cs.forests; ++f) {
     const std::uint64_t forest_seed = derive_seed({cs.seed, static_cast<std::uint64_t>(f)});
-    const GroundTruth truth(generate_forest(ForestSpec::preset(cs.preset), forest_seed));
-    const EmbreeScene scene(truth.forest(), device);
+    const GroundTruth truth(generate_forest(ForestSpec::preset(cs.preset), forest_seed).geometry);
+    const EmbreeScene scene(truth.geometry(), device);
     Rng rng(derive_seed({cs.seed, static_cast<std::uint64_t>(f), 77}));
     for (int pose = 0; pose < cs.poses; ++pose) {
       // A body pose 1 m above the ground with >= 0.6 m clearance, yawed a
@@ -175,7 +175,7 @@ void run_case(const Case& cs, Stats& st) {
       for (int attempt = 0;; ++attempt) {
         ASSERT_LT(attempt, 10000) << "no free pose";
         const double x = rng.uniform(3.0, 25.0), y = rng.uniform(-5.0, 5.0);
-        const Eigen::Vector3d p(x, y, truth.forest().ground.height(x, y) + 1.0);
+        const Eigen::Vector3d p(x, y, truth.geometry().ground.height(x, y) + 1.0);
         if (truth.clearance(p) < 0.6) continue;
         X_WB = Eigen::Translation3d(p) * Eigen::AngleAxisd(rng.uniform(-0.5, 0.5), Eigen::Vector3d::UnitZ()) *
                Eigen::AngleAxisd(cs.pitch, Eigen::Vector3d::UnitY());
@@ -259,7 +259,7 @@ void run_case(const Case& cs, Stats& st) {
                   bool thin = false;
                   if (ns.kind == SurfaceKind::kCone) {
                     const double footprint = p.z() / K.fx;  // [m] per pixel, about the depth of the surface
-                    thin = 2.0 * cone_radius_near(truth.forest().cones[ns.index], p_W) < 1.5 * footprint;
+                    thin = 2.0 * cone_radius_near(truth.geometry().cones[ns.index], p_W) < 1.5 * footprint;
                   }
                   if (thin) {
                     ++st.thin_geometry_samples;
@@ -326,8 +326,8 @@ TEST(CollisionForest, CalledFreeIsFreeDropoutPolicy) {
 TEST(CollisionForest, BruteForceDetectsContact) {
   const PinholeIntrinsics K;
   const EmbreeDevice device;
-  const GroundTruth truth(generate_forest(ForestSpec::preset("dense"), 5));
-  const EmbreeScene scene(truth.forest(), device);
+  const GroundTruth truth(generate_forest(ForestSpec::preset("dense"), 5).geometry);
+  const EmbreeScene scene(truth.geometry(), device);
   DepthCamera camera;
   Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
   X_WB.translation() = Eigen::Vector3d(10.0, 0.0, 1.0);

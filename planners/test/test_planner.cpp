@@ -1,6 +1,7 @@
 // The planner, its strategies and the registry.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -30,12 +31,6 @@ PlannerInput make_input(const DepthImage& img, const Eigen::Vector3d& goal_C, st
   return in;
 }
 
-int sum(const std::array<int, kNumCandidateStatuses>& a) {
-  int s = 0;
-  for (int v : a) s += v;
-  return s;
-}
-
 TEST(Planner, EmptySkySceneHeadsToTheGoal) {
   const PinholeIntrinsics K;
   const DepthImage img(K.width, K.height);  // sky
@@ -43,12 +38,12 @@ TEST(Planner, EmptySkySceneHeadsToTheGoal) {
   Planner planner(cfg);
   const Eigen::Vector3d goal(1.0, -0.5, 25.0);
   const PlanResult r = planner.plan(make_input(img, goal, 3));
-  ASSERT_TRUE(r.found);
+  ASSERT_TRUE(r.found());
   const Eigen::Vector3d pT = r.trajectory.position(r.trajectory.duration());
   EXPECT_LT((pT - goal).norm(), goal.norm() - 1.0);
   EXPECT_EQ(r.candidates, cfg.budget.max_candidates);
-  EXPECT_EQ(sum(r.status_counts), r.candidates);
-  EXPECT_GE(r.status_counts[static_cast<int>(CandidateStatus::kCollisionFree)], 1);
+  EXPECT_EQ(static_cast<int>(r.status.total()), r.candidates);
+  EXPECT_GE(r.status[CandidateStatus::kCollisionFree], 1);
   EXPECT_GE(r.pyramids_built, 1);
   // The result is the trajectory the checks accepted.
   EXPECT_EQ(check_input_feasibility(r.trajectory, make_input(img, goal, 3).gravity_C, cfg.input_limits),
@@ -71,16 +66,16 @@ TEST(Planner, SameSeedSameResultAcrossPlannersAndFrames) {
   const DepthImage sky(K.width, K.height);
   b.plan(make_input(sky, {0, 0, 20}, 7));  // an earlier frame must not matter
   const PlanResult ra = a.plan(in), rb = b.plan(in);
-  ASSERT_EQ(ra.found, rb.found);
-  EXPECT_EQ(ra.status_counts, rb.status_counts);
+  ASSERT_EQ(ra.found(), rb.found());
+  EXPECT_EQ(ra.status, rb.status);
   EXPECT_EQ(ra.pyramids_built, rb.pyramids_built);
   EXPECT_EQ(ra.utility, rb.utility);
-  if (ra.found) {
+  if (ra.found()) {
     for (int ax = 0; ax < 3; ++ax) EXPECT_EQ(ra.trajectory.coeffs(ax), rb.trajectory.coeffs(ax));
     EXPECT_EQ(ra.trajectory.duration(), rb.trajectory.duration());
   }
   const PlanResult rc = a.plan(make_input(img, {0, 0, 20}, 43));
-  EXPECT_NE(rc.status_counts, ra.status_counts);  // another seed, other candidates
+  EXPECT_NE(rc.status, ra.status);  // another seed, other candidates
 }
 
 // Records every candidate it hands out (wrapping a FovSampler).
@@ -137,7 +132,7 @@ TEST(Planner, UtilitiesRankAsDefined) {
       best = std::max(best, u);
     }
     ASSERT_GT(passing, 0);
-    ASSERT_TRUE(r.found);
+    ASSERT_TRUE(r.found());
     EXPECT_NEAR(r.utility, best, 1e-12) << name;
     best_end[k++] = r.trajectory.position(r.trajectory.duration());
   }
@@ -153,13 +148,36 @@ TEST(Planner, UtilityToBeatRejectsEverythingNotBetter) {
   PlannerInput in = make_input(img, {0, 0, 20}, 1);
   in.utility_to_beat = 1e9;
   const PlanResult r = planner.plan(in);
-  EXPECT_FALSE(r.found);
-  EXPECT_EQ(r.status_counts[static_cast<int>(CandidateStatus::kHigherCost)], r.candidates);
+  EXPECT_FALSE(r.found());
+  EXPECT_EQ(r.status[CandidateStatus::kHigherCost], r.candidates);
+  EXPECT_EQ(r.exit, PlanExit::kNothingPassed);
+  EXPECT_EQ(r.rejected_most(), CandidateStatus::kHigherCost);
+  EXPECT_FALSE(r.out_of_time);
   // A beatable value: the result beats it.
   in.utility_to_beat = 0.3;
   const PlanResult r2 = planner.plan(in);
-  ASSERT_TRUE(r2.found);
+  ASSERT_TRUE(r2.found());
+  EXPECT_EQ(r2.exit, PlanExit::kFound);
   EXPECT_GT(r2.utility, 0.3);
+}
+
+TEST(Planner, ExitSaysWhyNothingPassed) {
+  // A wall 0.8 m ahead fills the image: every candidate that is cheap
+  // enough to check ends in collision.
+  const PinholeIntrinsics K;
+  DepthImage img(K.width, K.height);
+  std::fill(img.mm.begin(), img.mm.end(), std::uint16_t{800});
+  Planner planner{PlannerConfig{}};
+  const PlanResult r = planner.plan(make_input(img, {0, 0, 20}, 3));
+  EXPECT_FALSE(r.found());
+  EXPECT_EQ(r.exit, PlanExit::kNothingPassed);
+  EXPECT_GT(r.status.in_collision, 0u);
+  // rejected_most is the largest rejecting count, ties to the earlier check.
+  std::uint64_t most = 0;
+  for (const CandidateStatus s : kAllCandidateStatuses)
+    if (s != CandidateStatus::kCollisionFree) most = std::max(most, r.status[s]);
+  EXPECT_EQ(r.status[r.rejected_most()], most);
+  EXPECT_EQ(to_string(PlanExit::kNothingPassed), "nothing_passed");
 }
 
 TEST(Planner, VelocityLimitIsAppliedInTheWorldFrame) {
@@ -170,8 +188,8 @@ TEST(Planner, VelocityLimitIsAppliedInTheWorldFrame) {
   Planner planner(cfg);
   const PlannerInput in = make_input(img, {0, 0, 20}, 2);
   const PlanResult r = planner.plan(in);
-  EXPECT_GT(r.status_counts[static_cast<int>(CandidateStatus::kVelocityInadmissible)], 0);
-  ASSERT_TRUE(r.found);
+  EXPECT_GT(r.status[CandidateStatus::kVelocityInadmissible], 0);
+  ASSERT_TRUE(r.found());
   const Eigen::Vector3d vmax = max_abs_axis_velocity(r.trajectory.transformed(in.R_WC, Eigen::Vector3d::Zero()));
   EXPECT_LE(vmax.maxCoeff(), 1.2 + 1e-9);
 }
@@ -185,8 +203,10 @@ TEST(Planner, TimeBudgetStopsThePlanner) {
   Planner planner(cfg);
   const PlanResult r = planner.plan(make_input(img, {0, 0, 20}, 4));
   EXPECT_GT(r.candidates, 0);
-  EXPECT_EQ(sum(r.status_counts), r.candidates);
+  EXPECT_EQ(static_cast<int>(r.status.total()), r.candidates);
   EXPECT_LT(r.total_time_s, 0.05);
+  EXPECT_TRUE(r.out_of_time);  // an unlimited count: only the time can stop it
+  EXPECT_NE(r.exit, PlanExit::kNothingPassed);
   cfg.budget.max_time_s = -1;
   EXPECT_THROW(cfg.validate(), std::invalid_argument);
 }

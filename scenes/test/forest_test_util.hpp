@@ -14,18 +14,18 @@ namespace rappids::test {
 
 /// Exact (bitwise for doubles) equality of two forests, field by field.
 inline void expect_same_forest(const Forest& a, const Forest& b) {
-  ASSERT_EQ(a.cones.size(), b.cones.size());
-  ASSERT_EQ(a.spheres.size(), b.spheres.size());
+  ASSERT_EQ(a.geometry.cones.size(), b.geometry.cones.size());
+  ASSERT_EQ(a.geometry.spheres.size(), b.geometry.spheres.size());
   ASSERT_EQ(a.trees.size(), b.trees.size());
-  for (std::size_t k = 0; k < a.cones.size(); ++k) {
-    EXPECT_EQ(a.cones[k].a, b.cones[k].a) << k;
-    EXPECT_EQ(a.cones[k].b, b.cones[k].b) << k;
-    EXPECT_EQ(a.cones[k].ra, b.cones[k].ra) << k;
-    EXPECT_EQ(a.cones[k].rb, b.cones[k].rb) << k;
+  for (std::size_t k = 0; k < a.geometry.cones.size(); ++k) {
+    EXPECT_EQ(a.geometry.cones[k].a, b.geometry.cones[k].a) << k;
+    EXPECT_EQ(a.geometry.cones[k].b, b.geometry.cones[k].b) << k;
+    EXPECT_EQ(a.geometry.cones[k].ra, b.geometry.cones[k].ra) << k;
+    EXPECT_EQ(a.geometry.cones[k].rb, b.geometry.cones[k].rb) << k;
   }
-  for (std::size_t k = 0; k < a.spheres.size(); ++k) {
-    EXPECT_EQ(a.spheres[k].center, b.spheres[k].center) << k;
-    EXPECT_EQ(a.spheres[k].radius, b.spheres[k].radius) << k;
+  for (std::size_t k = 0; k < a.geometry.spheres.size(); ++k) {
+    EXPECT_EQ(a.geometry.spheres[k].center, b.geometry.spheres[k].center) << k;
+    EXPECT_EQ(a.geometry.spheres[k].radius, b.geometry.spheres[k].radius) << k;
   }
   for (std::size_t k = 0; k < a.trees.size(); ++k) {
     EXPECT_EQ(a.trees[k].index, b.trees[k].index);
@@ -33,17 +33,17 @@ inline void expect_same_forest(const Forest& a, const Forest& b) {
     EXPECT_EQ(a.trees[k].first_cone, b.trees[k].first_cone);
     EXPECT_EQ(a.trees[k].cone_count, b.trees[k].cone_count);
   }
-  EXPECT_EQ(a.ground.rough, b.ground.rough);
-  EXPECT_EQ(a.ground.z0, b.ground.z0);
-  EXPECT_EQ(a.ground.origin, b.ground.origin);
-  EXPECT_EQ(a.ground.cell, b.ground.cell);
-  EXPECT_EQ(a.ground.nx, b.ground.nx);
-  EXPECT_EQ(a.ground.ny, b.ground.ny);
-  EXPECT_EQ(a.ground.heights, b.ground.heights);
-  EXPECT_EQ(a.area_min, b.area_min);
-  EXPECT_EQ(a.area_max, b.area_max);
-  EXPECT_EQ(a.start, b.start);
-  EXPECT_EQ(a.goal, b.goal);
+  EXPECT_EQ(a.geometry.ground.rough, b.geometry.ground.rough);
+  EXPECT_EQ(a.geometry.ground.z0, b.geometry.ground.z0);
+  EXPECT_EQ(a.geometry.ground.origin, b.geometry.ground.origin);
+  EXPECT_EQ(a.geometry.ground.cell, b.geometry.ground.cell);
+  EXPECT_EQ(a.geometry.ground.nx, b.geometry.ground.nx);
+  EXPECT_EQ(a.geometry.ground.ny, b.geometry.ground.ny);
+  EXPECT_EQ(a.geometry.ground.heights, b.geometry.ground.heights);
+  EXPECT_EQ(a.mission.area_min, b.mission.area_min);
+  EXPECT_EQ(a.mission.area_max, b.mission.area_max);
+  EXPECT_EQ(a.mission.start, b.mission.start);
+  EXPECT_EQ(a.mission.goal, b.mission.goal);
 }
 
 /// Area of the disk (centre c, radius r) inside the rectangle [lo, hi], by

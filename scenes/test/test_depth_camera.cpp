@@ -80,13 +80,13 @@ class Reference {
  public:
   Reference(const Forest& forest, const PinholeIntrinsics& K, const Eigen::Isometry3d& X_WB)
       : forest_(forest), K_(K), X_WB_(X_WB) {
-    for (const Cone& c : forest.cones) {
+    for (const Cone& c : forest.geometry.cones) {
       const double r = std::max(c.ra, c.rb);
       const Eigen::Vector3d lo = c.a.cwiseMin(c.b) - Eigen::Vector3d::Constant(r);
       const Eigen::Vector3d hi = c.a.cwiseMax(c.b) + Eigen::Vector3d::Constant(r);
       boxes_.push_back(project_box(K, X_WB, lo, hi));
     }
-    for (const Sphere& s : forest.spheres) {
+    for (const Sphere& s : forest.geometry.spheres) {
       const Eigen::Vector3d r = Eigen::Vector3d::Constant(s.radius);
       boxes_.push_back(project_box(K, X_WB, s.center - r, s.center + r));
     }
@@ -97,21 +97,21 @@ class Reference {
     const double tmax = K_.max_range * 1.5;
     Expected e;
     double best = std::numeric_limits<double>::infinity();
-    const std::size_t n_cones = forest_.cones.size();
-    for (std::size_t i = 0; i < n_cones + forest_.spheres.size(); ++i) {
+    const std::size_t n_cones = forest_.geometry.cones.size();
+    for (std::size_t i = 0; i < n_cones + forest_.geometry.spheres.size(); ++i) {
       const PixelBox& b = boxes_[i];
       if (b.all_in_front && (u + 0.5 < b.u0 - 1 || u + 0.5 > b.u1 + 1 || v + 0.5 < b.v0 - 1 || v + 0.5 > b.v1 + 1))
         continue;
       const testing::ReferenceHit h =
-          i < n_cones ? testing::reference_cone(forest_.cones[i], ray.o, ray.d, tmax)
-                      : testing::reference_sphere(forest_.spheres[i - n_cones], ray.o, ray.d, tmax);
+          i < n_cones ? testing::reference_cone(forest_.geometry.cones[i], ray.o, ray.d, tmax)
+                      : testing::reference_sphere(forest_.geometry.spheres[i - n_cones], ray.o, ray.d, tmax);
       if (std::abs(h.min_g) < 1e-5) e.ambiguous = true;
       if (h.t && *h.t < best) {
         best = *h.t;
         e.shape = static_cast<int>(i);
         e.on_cap = false;
         if (i < n_cones) {
-          const Cone& c = forest_.cones[i];
+          const Cone& c = forest_.geometry.cones[i];
           const double len = (c.b - c.a).norm();
           const double s = (ray.o + *h.t * ray.d - c.a).dot((c.b - c.a) / len);
           e.on_cap = s < 1e-7 || s > len - 1e-7;
@@ -119,10 +119,10 @@ class Reference {
       }
     }
     std::optional<double> tg;
-    if (forest_.ground.rough) {
-      tg = testing::reference_ground(forest_.ground, ray.o, ray.d, std::min(best, tmax));
+    if (forest_.geometry.ground.rough) {
+      tg = testing::reference_ground(forest_.geometry.ground, ray.o, ray.d, std::min(best, tmax));
     } else {
-      const double t = (forest_.ground.z0 - ray.o.z()) / ray.d.z();  // z = h / direction
+      const double t = (forest_.geometry.ground.z0 - ray.o.z()) / ray.d.z();  // z = h / direction
       if (t > 0) tg = t;
     }
     if (tg && *tg < best) {
@@ -156,7 +156,7 @@ Comparison compare_with_reference(const Forest& forest, const DepthImage& img, c
                                   const Eigen::Isometry3d& X_WB, int step = 1) {
   const Reference ref(forest, K, X_WB);
   Comparison c;
-  c.pixels_per_shape.assign(forest.cones.size() + forest.spheres.size(), 0);
+  c.pixels_per_shape.assign(forest.geometry.cones.size() + forest.geometry.spheres.size(), 0);
   for (int v = 0; v < K.height; v += step) {
     for (int u = 0; u < K.width; u += step) {
       const Expected e = ref.at(u, v);
@@ -196,25 +196,25 @@ Forest shape_zoo() {
     c.rb = rb;
     return c;
   };
-  f.cones.push_back(cone({4, 0.8, -0.5}, {4, 0.8, 12}, 0.25, 0.25));  // vertical trunk
+  f.geometry.cones.push_back(cone({4, 0.8, -0.5}, {4, 0.8, 12}, 0.25, 0.25));  // vertical trunk
   const Eigen::Vector3d lean(std::sin(8 * kDeg) * std::cos(30 * kDeg), std::sin(8 * kDeg) * std::sin(30 * kDeg),
                              std::cos(8 * kDeg));
-  f.cones.push_back(cone({6, -1.5, -0.5}, Eigen::Vector3d(6, -1.5, -0.5) + 12 * lean, 0.2, 0.2));  // leaning
-  f.cones.push_back(cone({8, 2.5, -0.5}, {8, 2.5, 10}, 0.35, 0.1));  // tapered
-  f.cones.push_back(cone({7, 0.2, 1.3}, {3.0, 0.0, 1.1}, 0.08, 0.05));  // branch, tip cap facing the camera
-  f.cones.push_back(cone({3, -0.8, -0.3}, {3, -0.8, 0.4}, 0.3, 0.3));  // stump, top cap seen from above
+  f.geometry.cones.push_back(cone({6, -1.5, -0.5}, Eigen::Vector3d(6, -1.5, -0.5) + 12 * lean, 0.2, 0.2));  // leaning
+  f.geometry.cones.push_back(cone({8, 2.5, -0.5}, {8, 2.5, 10}, 0.35, 0.1));  // tapered
+  f.geometry.cones.push_back(cone({7, 0.2, 1.3}, {3.0, 0.0, 1.1}, 0.08, 0.05));  // branch, tip cap facing the camera
+  f.geometry.cones.push_back(cone({3, -0.8, -0.3}, {3, -0.8, 0.4}, 0.3, 0.3));  // stump, top cap seen from above
   Sphere s;
   s.center = Eigen::Vector3d(5, -2.5, 0.4);
   s.radius = 0.6;
-  f.spheres.push_back(s);
-  f.ground.z0 = 0.0;
+  f.geometry.spheres.push_back(s);
+  f.geometry.ground.z0 = 0.0;
   return f;
 }
 
 TEST(DepthCamera, ShapesMatchAnalyticDepth) {
   const Forest forest = shape_zoo();
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCamera camera;
   const PinholeIntrinsics& K = camera.spec().intrinsics;
   for (const Eigen::Isometry3d& X_WB :
@@ -234,9 +234,9 @@ TEST(DepthCamera, ShapesMatchAnalyticDepth) {
 
 TEST(DepthCamera, FlatGroundDepthIsHeightOverDirection) {
   Forest forest;  // no shapes
-  forest.ground.z0 = 0.3;
+  forest.geometry.ground.z0 = 0.3;
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCamera camera;
   const PinholeIntrinsics& K = camera.spec().intrinsics;
   const Eigen::Isometry3d X_WB = body_pose({2, -1, 1.8}, 30 * kDeg, 15 * kDeg, 5 * kDeg);
@@ -245,7 +245,7 @@ TEST(DepthCamera, FlatGroundDepthIsHeightOverDirection) {
   for (int v = 0; v < K.height; ++v) {
     for (int u = 0; u < K.width; ++u) {
       const TestRay r = pixel_ray(K, X_WB, u, v);
-      const double z = (forest.ground.z0 - r.o.z()) / r.d.z();  // h / (ray direction's z), per unit forward
+      const double z = (forest.geometry.ground.z0 - r.o.z()) / r.d.z();  // h / (ray direction's z), per unit forward
       if (z > 0 && z <= K.max_range && std::abs(z - K.max_range) > 1e-4) {
         ASSERT_NEAR(img.at(u, v), z * 1000.0, 0.5 + 1e-3) << u << ", " << v;
         ++hits;
@@ -262,7 +262,7 @@ TEST(DepthCamera, FlatGroundDepthIsHeightOverDirection) {
 TEST(DepthCamera, ReportsZDepthNotRange) {
   Forest forest;
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCamera camera;
   const PinholeIntrinsics& K = camera.spec().intrinsics;
   const Eigen::Isometry3d X_WB = body_pose({0, 0, 1.5}, 0.0, 25 * kDeg);  // pitched down
@@ -287,7 +287,7 @@ TEST(DepthCamera, ReportsZDepthNotRange) {
 
 TEST(DepthCamera, RoughGroundMatchesHeightField) {
   Forest forest;
-  Ground& g = forest.ground;
+  Ground& g = forest.geometry.ground;
   g.rough = true;
   g.origin = Eigen::Vector2d(-2, -6);
   g.cell = 0.5;
@@ -297,7 +297,7 @@ TEST(DepthCamera, RoughGroundMatchesHeightField) {
     for (int i = 0; i < g.nx; ++i)
       g.heights.push_back(0.15 * std::sin(0.9 * i + 0.3 * j) + 0.1 * std::cos(0.5 * j - 0.2 * i));
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   EXPECT_TRUE(scene.rough_ground());
   DepthCamera camera;
   const PinholeIntrinsics& K = camera.spec().intrinsics;
@@ -333,7 +333,7 @@ TEST(DepthCamera, RangeLimitsGiveZero) {
     // Looking 45 deg down from 0.1 m: the ground's z-depth crosses min_range
     // (0.1 m) in the image; nearer pixels read 0.
     Forest forest;
-    const EmbreeScene scene(forest, device);
+    const EmbreeScene scene(forest.geometry, device);
     const Eigen::Isometry3d X_WB = body_pose({0, 0, 0.1 + 0.1 * std::sin(45 * kDeg)}, 0.0, 45 * kDeg);
     const DepthImage img = camera.render(scene, X_WB, 1);
     const Comparison c = compare_with_reference(forest, img, K, X_WB);
@@ -344,13 +344,13 @@ TEST(DepthCamera, RangeLimitsGiveZero) {
   {
     // A trunk 12 m away (beyond max_range) with the ground far below: no returns.
     Forest forest;
-    forest.ground.z0 = -100.0;
+    forest.geometry.ground.z0 = -100.0;
     Cone far;
     far.a = Eigen::Vector3d(12, 1, -1);
     far.b = Eigen::Vector3d(12, 1, 3);
     far.ra = far.rb = 0.5;
-    forest.cones = {far};
-    const EmbreeScene scene(forest, device);
+    forest.geometry.cones = {far};
+    const EmbreeScene scene(forest.geometry, device);
     const Eigen::Isometry3d X_WB = body_pose({0, 0, 1}, 0.0);
     const DepthImage img = camera.render(scene, X_WB, 1);
     int nonzero = 0, far_pixels = 0;
@@ -372,14 +372,14 @@ TEST(DepthCamera, MountLooksAlongBodyX) {
   // Body yawed 90 deg: looks along +y; a trunk at (0, 5) of radius 0.2 is
   // 5 - 0.1 - 0.2 = 4.7 m ahead of the optical centre.
   Forest forest;
-  forest.ground.z0 = -50;
+  forest.geometry.ground.z0 = -50;
   Cone c;
   c.a = Eigen::Vector3d(0, 5, -1);
   c.b = Eigen::Vector3d(0, 5, 4);
   c.ra = c.rb = 0.2;
-  forest.cones.push_back(c);
+  forest.geometry.cones.push_back(c);
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCameraSpec spec;
   spec.intrinsics.width = 64;  // even size: the centre ray passes between pixels
   spec.intrinsics.height = 48;
@@ -398,7 +398,7 @@ TEST(DepthCamera, ByteIdenticalForAnyThreadCount) {
   spec.rough_ground = true;
   const Forest forest = generate_forest(spec, 11);
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   for (const auto noise : {DepthNoise::Kind::kOff, DepthNoise::Kind::kStereo}) {
     std::vector<DepthImage> images;
     for (int threads : {1, 2, 3, 1}) {
@@ -406,7 +406,7 @@ TEST(DepthCamera, ByteIdenticalForAnyThreadCount) {
       cs.threads = threads;
       cs.noise.kind = noise;
       DepthCamera camera(cs);
-      images.push_back(camera.render(scene, body_pose(forest.start + Eigen::Vector3d(5, 0, 0), 3 * kDeg), 42));
+      images.push_back(camera.render(scene, body_pose(forest.mission.start + Eigen::Vector3d(5, 0, 0), 3 * kDeg), 42));
     }
     for (std::size_t i = 1; i < images.size(); ++i) EXPECT_EQ(images[i].mm, images[0].mm) << "run " << i;
     int nonzero = 0;
@@ -418,7 +418,7 @@ TEST(DepthCamera, ByteIdenticalForAnyThreadCount) {
 TEST(DepthCamera, ImageIntoCallerBufferIsReused) {
   Forest forest;
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCamera camera;
   DepthImage img;
   camera.render(scene, body_pose({0, 0, 1}, 0.0), 1, img);

@@ -9,6 +9,7 @@
 
 #include "scenes/depth_camera.hpp"
 #include "scenes/depth_noise.hpp"
+#include "scenes/forest.hpp"
 
 namespace rappids {
 namespace {
@@ -40,7 +41,7 @@ struct Stats {
 Stats noisy_floor(double height, const DepthNoise& noise, std::uint64_t frame_seed, int threads = 1) {
   Forest forest;
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   DepthCameraSpec spec;
   spec.noise = noise;
   spec.threads = threads;

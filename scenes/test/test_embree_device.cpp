@@ -7,6 +7,7 @@
 
 #include "scenes/embree_device.hpp"
 #include "scenes/embree_scene.hpp"
+#include "scenes/forest.hpp"
 
 namespace rappids {
 namespace {
@@ -49,15 +50,15 @@ TEST(EmbreeDevice, MovableAndScenesOutliveIt) {
   c.a = Eigen::Vector3d(5, 0, -1);
   c.b = Eigen::Vector3d(5, 0, 3);
   c.ra = c.rb = 0.5;
-  forest.cones.push_back(c);
-  forest.ground.z0 = -10;
+  forest.geometry.cones.push_back(c);
+  forest.geometry.ground.z0 = -10;
   std::unique_ptr<EmbreeScene> scene;
   {
     EmbreeDevice a;
     EmbreeDevice b(std::move(a));
     EmbreeDevice d("threads=1,verbose=0");
     d = std::move(b);
-    scene = std::make_unique<EmbreeScene>(forest, d);
+    scene = std::make_unique<EmbreeScene>(forest.geometry, d);
   }  // every device handle destroyed here
   RayCaster caster;
   caster.reset(*scene, Eigen::Vector3d(0, 0, 1));

@@ -39,8 +39,8 @@ Cone random_cone(Rng& rng) {
 // A forest holding only `cones`, with the flat ground far below (never hit).
 Forest forest_of(const std::vector<Cone>& cones) {
   Forest f;
-  f.cones = cones;
-  f.ground.z0 = -1e4;
+  f.geometry.cones = cones;
+  f.geometry.ground.z0 = -1e4;
   return f;
 }
 
@@ -67,7 +67,7 @@ TEST(EmbreeRayFrustum, AnalyticSpecialCases) {
   taper.b = Eigen::Vector3d(10, 0, 2);
   taper.ra = 0.4;
   taper.rb = 0.2;
-  const EmbreeScene scene(forest_of({c, taper}), device);
+  const EmbreeScene scene(forest_of({c, taper}).geometry, device);
   RayCaster caster;
   // Down onto the top cap, up onto the bottom cap, sideways onto the side.
   caster.reset(scene, Eigen::Vector3d(0.05, 0.02, 5.0));
@@ -108,7 +108,7 @@ TEST(EmbreeRayFrustum, MatchesIndependentReference) {
     for (const double max_seg : {0.0, 0.7}) {
       EmbreeSceneOptions opt;
       opt.max_segment_length = max_seg;
-      const EmbreeScene scene(forest_of({cone}), device, opt);
+      const EmbreeScene scene(forest_of({cone}).geometry, device, opt);
       RayCaster caster;
       for (int o_i = 0; o_i < 6; ++o_i) {
         const bool from_inside = o_i == 0;
@@ -192,7 +192,7 @@ TEST(EmbreeRayFrustum, SplitConesGiveIdenticalHits) {
   EmbreeSceneOptions whole, split;
   whole.max_segment_length = 0.0;
   split.max_segment_length = 0.25;
-  const EmbreeScene a(forest_of(cones), device, whole), b(forest_of(cones), device, split);
+  const EmbreeScene a(forest_of(cones).geometry, device, whole), b(forest_of(cones).geometry, device, split);
   EXPECT_EQ(a.cone_segment_count(), cones.size());
   EXPECT_GT(b.cone_segment_count(), 5 * cones.size());
   RayCaster ca, cb;

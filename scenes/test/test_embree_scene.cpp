@@ -27,15 +27,15 @@ Eigen::Vector3d random_unit(Rng& rng) {
 TEST(EmbreeScene, SpheresAreExact) {
   Rng rng(3);
   Forest forest;
-  forest.ground.z0 = -1e4;
+  forest.geometry.ground.z0 = -1e4;
   for (int i = 0; i < 30; ++i) {
     Sphere s;
     s.center = Eigen::Vector3d(rng.uniform(-10, 10), rng.uniform(-10, 10), rng.uniform(-1, 2));
     s.radius = rng.uniform(0.2, 1.0);
-    forest.spheres.push_back(s);
+    forest.geometry.spheres.push_back(s);
   }
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   EXPECT_EQ(scene.sphere_count(), 30u);
   RayCaster caster;
   int hits = 0;
@@ -43,16 +43,16 @@ TEST(EmbreeScene, SpheresAreExact) {
     const Eigen::Vector3d origin(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(0, 3));
     caster.reset(scene, origin);
     for (int r = 0; r < 300; ++r) {
-      const Sphere& target = forest.spheres[rng.below(forest.spheres.size())];
+      const Sphere& target = forest.geometry.spheres[rng.below(forest.geometry.spheres.size())];
       const Eigen::Vector3d d = (target.center + 1.2 * target.radius * random_unit(rng) - origin).normalized();
       // Reference: the nearest sphere by convex minimisation + bisection.
       std::optional<double> best;
       std::size_t best_i = 0;
       bool grazing = false, inside = false;
-      for (std::size_t i = 0; i < forest.spheres.size(); ++i) {
-        const auto h = testing::first_hit_convex(testing::sphere_inside_fn(forest.spheres[i], origin, d), 40.0);
+      for (std::size_t i = 0; i < forest.geometry.spheres.size(); ++i) {
+        const auto h = testing::first_hit_convex(testing::sphere_inside_fn(forest.geometry.spheres[i], origin, d), 40.0);
         grazing |= std::abs(h.min_g) < 1e-5;
-        inside |= (origin - forest.spheres[i].center).norm() < forest.spheres[i].radius;
+        inside |= (origin - forest.geometry.spheres[i].center).norm() < forest.geometry.spheres[i].radius;
         if (h.t && (!best || *h.t < *best)) {
           best = h.t;
           best_i = i;
@@ -80,14 +80,14 @@ TEST(EmbreeScene, HitsNameTheShape) {
     c.a = Eigen::Vector3d(3.0 + 2 * i, 0, -0.5);
     c.b = Eigen::Vector3d(3.0 + 2 * i, 0, 8.0);  // split into several segments
     c.ra = c.rb = 0.2;
-    forest.cones.push_back(c);
+    forest.geometry.cones.push_back(c);
   }
   Sphere s;
   s.center = Eigen::Vector3d(0, 4, 1);
   s.radius = 0.5;
-  forest.spheres.push_back(s);
+  forest.geometry.spheres.push_back(s);
   const EmbreeDevice device;
-  const EmbreeScene scene(forest, device);
+  const EmbreeScene scene(forest.geometry, device);
   EXPECT_EQ(scene.cone_count(), 5u);
   EXPECT_GT(scene.cone_segment_count(), 5u);
   RayCaster caster;
@@ -119,33 +119,33 @@ TEST(EmbreeScene, RejectsDegenerateShapesNamingThem) {
   const EmbreeDevice device;
   auto expect_message = [&](const Forest& f, const std::string& part) {
     try {
-      const EmbreeScene scene(f, device);
+      const EmbreeScene scene(f.geometry, device);
       ADD_FAILURE() << "accepted: " << part;
     } catch (const std::invalid_argument& e) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };
   Forest f;
-  f.cones.resize(3);
-  f.cones[1].b = f.cones[1].a;
+  f.geometry.cones.resize(3);
+  f.geometry.cones[1].b = f.geometry.cones[1].a;
   expect_message(f, "cones[1]");
-  f.cones[1] = Cone{};
-  f.cones[2].rb = -0.1;
+  f.geometry.cones[1] = Cone{};
+  f.geometry.cones[2].rb = -0.1;
   expect_message(f, "cones[2].rb");
-  f.cones[2] = Cone{};
-  f.spheres.resize(1);
-  f.spheres[0].radius = 0.0;
+  f.geometry.cones[2] = Cone{};
+  f.geometry.spheres.resize(1);
+  f.geometry.spheres[0].radius = 0.0;
   expect_message(f, "spheres[0].radius");
-  f.spheres.clear();
-  f.ground.rough = true;
-  f.ground.nx = 3;
-  f.ground.ny = 3;
-  f.ground.heights.assign(8, 0.0);
+  f.geometry.spheres.clear();
+  f.geometry.ground.rough = true;
+  f.geometry.ground.nx = 3;
+  f.geometry.ground.ny = 3;
+  f.geometry.ground.heights.assign(8, 0.0);
   expect_message(f, "heights");
   EmbreeSceneOptions opt;
   opt.kernel_isa = "neon";
   try {
-    const EmbreeScene scene(Forest{}, device, opt);
+    const EmbreeScene scene(SceneGeometry{}, device, opt);
     ADD_FAILURE() << "accepted kernel_isa neon";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("kernel_isa"), std::string::npos) << e.what();
@@ -162,7 +162,7 @@ TEST(EmbreeScene, EveryKernelIsaGivesBitIdenticalHits) {
     EmbreeSceneOptions opt;
     opt.kernel_isa = isa;
     try {
-      const EmbreeScene probe(Forest{}, device, opt);
+      const EmbreeScene probe(SceneGeometry{}, device, opt);
       isas.push_back(isa);
     } catch (const std::invalid_argument&) {
       // not supported on this CPU
@@ -174,7 +174,7 @@ TEST(EmbreeScene, EveryKernelIsaGivesBitIdenticalHits) {
   for (const std::string& isa : isas) {
     EmbreeSceneOptions opt;
     opt.kernel_isa = isa;
-    const EmbreeScene scene(forest, device, opt);
+    const EmbreeScene scene(forest.geometry, device, opt);
     EXPECT_EQ(std::string(scene.kernel_isa()), isa);
     RayCaster caster;
     Rng rng(8);

@@ -84,7 +84,7 @@ TEST(ObjExport, GroundMeshIsTheHeightField) {
   const Forest f = generate_forest(spec, 9);
   TriangleMesh m;
   append_ground_mesh(f, 0.0, m);
-  const Ground& g = f.ground;
+  const Ground& g = f.geometry.ground;
   EXPECT_EQ(m.vertices.size(), static_cast<std::size_t>(g.nx) * g.ny);
   EXPECT_EQ(m.triangles.size(), 2u * (g.nx - 1) * (g.ny - 1));
   for (const auto& t : m.triangles) {
@@ -141,12 +141,12 @@ TEST(ObjExport, FileParsesBack) {
   }
   EXPECT_TRUE(indices_ok);
   EXPECT_EQ(trees, f.trees.size());
-  EXPECT_EQ(bushes, f.spheres.size());
+  EXPECT_EQ(bushes, f.geometry.spheres.size());
   ASSERT_GT(bushes, 0u);
   EXPECT_EQ(ground, 1u);
   const std::size_t sv = static_cast<std::size_t>(opt.sphere_slices) * (opt.sphere_stacks - 1) + 2;
-  EXPECT_EQ(vertices, f.cones.size() * (2 * 12 + 2) + f.spheres.size() * sv + 4);
-  EXPECT_EQ(faces, f.cones.size() * 4 * 12 + f.spheres.size() * 2 * opt.sphere_slices * (opt.sphere_stacks - 1) + 2);
+  EXPECT_EQ(vertices, f.geometry.cones.size() * (2 * 12 + 2) + f.geometry.spheres.size() * sv + 4);
+  EXPECT_EQ(faces, f.geometry.cones.size() * 4 * 12 + f.geometry.spheres.size() * 2 * opt.sphere_slices * (opt.sphere_stacks - 1) + 2);
   EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
@@ -166,14 +166,14 @@ TEST(ObjExport, UnwritablePathNamesIt) {
 
 TEST(TopDownMap, ColoursWhereTheShapesAre) {
   Forest f;
-  f.area_min = Eigen::Vector2d(0, -10);
-  f.area_max = Eigen::Vector2d(40, 10);
-  f.start = Eigen::Vector3d(0, 0, 1);
-  f.goal = Eigen::Vector3d(30, 0, 1);
-  f.cones.push_back(Cone{{10, 3, -0.5}, {10, 3, 12}, 0.3, 0.2});   // vertical trunk
-  f.cones.push_back(Cone{{10, 3.05, 2}, {13, 3.05, 2.5}, 0.05, 0.03});  // horizontal-ish branch along +x
+  f.mission.area_min = Eigen::Vector2d(0, -10);
+  f.mission.area_max = Eigen::Vector2d(40, 10);
+  f.mission.start = Eigen::Vector3d(0, 0, 1);
+  f.mission.goal = Eigen::Vector3d(30, 0, 1);
+  f.geometry.cones.push_back(Cone{{10, 3, -0.5}, {10, 3, 12}, 0.3, 0.2});   // vertical trunk
+  f.geometry.cones.push_back(Cone{{10, 3.05, 2}, {13, 3.05, 2.5}, 0.05, 0.03});  // horizontal-ish branch along +x
   f.trees.push_back(TreeInfo{0, {10, 3}, 0, 2});
-  f.spheres.push_back(Sphere{{20, -4, 0.3}, 0.6});
+  f.geometry.spheres.push_back(Sphere{{20, -4, 0.3}, 0.6});
   TopDownMapOptions opt;
   opt.pixels_per_metre = 10;
   opt.margin = 2;

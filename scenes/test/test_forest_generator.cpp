@@ -106,12 +106,12 @@ TEST(ForestGenerator, NoShapeInsideClearings) {
   spec.bush_density = 0.1;
   for (int s = 0; s < 30; ++s) {
     const Forest f = generate_forest(spec, 77u + static_cast<std::uint64_t>(s));
-    const GroundTruth gt(f);
+    const GroundTruth gt(f.geometry);
     for (const Eigen::Vector2d& centre : {Eigen::Vector2d(0, 0), Eigen::Vector2d(spec.goal_distance, 0)}) {
-      for (const auto& c : f.cones)
+      for (const auto& c : f.geometry.cones)
         for (const auto& p : test::cone_surface_samples(c, 24, 20, 4))
           ASSERT_GE((p.head<2>() - centre).norm(), spec.clearing_radius) << "seed " << s;
-      for (const auto& b : f.spheres)
+      for (const auto& b : f.geometry.spheres)
         ASSERT_GE((b.center.head<2>() - centre).norm(), spec.clearing_radius + b.radius);
       double z = -2.0;
       while (z < 20.0) {
@@ -121,9 +121,9 @@ TEST(ForestGenerator, NoShapeInsideClearings) {
       }
     }
     // Start and goal are as documented, and free.
-    EXPECT_DOUBLE_EQ(f.start.z(), f.ground.height(0, 0) + spec.flight_height);
-    EXPECT_DOUBLE_EQ(f.goal.z(), f.ground.height(spec.goal_distance, 0) + spec.flight_height);
-    EXPECT_GE(gt.clearance_to_trees(f.start), spec.clearing_radius);
+    EXPECT_DOUBLE_EQ(f.mission.start.z(), f.geometry.ground.height(0, 0) + spec.flight_height);
+    EXPECT_DOUBLE_EQ(f.mission.goal.z(), f.geometry.ground.height(spec.goal_distance, 0) + spec.flight_height);
+    EXPECT_GE(gt.clearance_to_trees(f.mission.start), spec.clearing_radius);
   }
 }
 
@@ -144,15 +144,15 @@ TEST(ForestGenerator, TreesFollowTheSpec) {
       }
       EXPECT_EQ(info.first_cone, next);
       next += info.cone_count;
-      ASSERT_LE(next, f.cones.size());
+      ASSERT_LE(next, f.geometry.cones.size());
       EXPECT_GE(info.cone_count, 1u + spec.branch_count.min);
       EXPECT_LE(info.cone_count, 1u + spec.branch_count.max);
       EXPECT_GE(info.base_xy.x(), 0.0);
       EXPECT_LE(info.base_xy.x(), spec.length);
       EXPECT_LE(std::abs(info.base_xy.y()), 0.5 * spec.width);
       // Trunk: axis through the ground point at the base, lean and sizes in range.
-      const Cone& trunk = f.cones[info.first_cone];
-      const Eigen::Vector3d ground_pt(info.base_xy.x(), info.base_xy.y(), f.ground.height(info.base_xy.x(), info.base_xy.y()));
+      const Cone& trunk = f.geometry.cones[info.first_cone];
+      const Eigen::Vector3d ground_pt(info.base_xy.x(), info.base_xy.y(), f.geometry.ground.height(info.base_xy.x(), info.base_xy.y()));
       const Eigen::Vector3d d = (trunk.b - trunk.a).normalized();
       EXPECT_NEAR(((ground_pt - trunk.a) - (ground_pt - trunk.a).dot(d) * d).norm(), 0.0, 1e-9);
       EXPECT_NEAR((ground_pt - trunk.a).norm(), spec.trunk_sink, 1e-9);
@@ -168,7 +168,7 @@ TEST(ForestGenerator, TreesFollowTheSpec) {
       // Branches: root on the trunk axis inside the trunk, length and angles in range.
       const PreparedCone pt(trunk);
       for (std::uint32_t k = 1; k < info.cone_count; ++k) {
-        const Cone& br = f.cones[info.first_cone + k];
+        const Cone& br = f.geometry.cones[info.first_cone + k];
         ++branches;
         EXPECT_EQ(cone_distance(pt, br.a), 0.0);
         const double h = (br.a - ground_pt).dot(d);
@@ -187,7 +187,7 @@ TEST(ForestGenerator, TreesFollowTheSpec) {
         EXPECT_GE(br.rb, br.ra * spec.branch_taper.min - 1e-12);
       }
     }
-    EXPECT_EQ(next, f.cones.size());
+    EXPECT_EQ(next, f.geometry.cones.size());
   }
   // Mean branch count (0..6 uniform): 3 per tree, so thousands here.
   EXPECT_GT(branches, 1000u);
@@ -200,7 +200,7 @@ TEST(ForestGenerator, RoughGroundHasTheRequestedRoughness) {
   double sum_rms = 0.0;
   const int n = 20;
   for (int s = 0; s < n; ++s) {
-    const Ground g = generate_forest(spec, static_cast<std::uint64_t>(s)).ground;
+    const Ground g = generate_forest(spec, static_cast<std::uint64_t>(s)).geometry.ground;
     ASSERT_TRUE(g.rough);
     EXPECT_EQ(g.cell, spec.ground_cell);
     // The grid covers the area plus the margin.
@@ -215,7 +215,7 @@ TEST(ForestGenerator, RoughGroundHasTheRequestedRoughness) {
     EXPECT_DOUBLE_EQ(g.height(g.origin.x() + 3 * g.cell, g.origin.y() + 5 * g.cell), g.vertex_height(3, 5));
   }
   EXPECT_NEAR(sum_rms / n, spec.ground_roughness, 0.15 * spec.ground_roughness);
-  const Ground flat = generate_forest(ForestSpec{}, 1).ground;
+  const Ground flat = generate_forest(ForestSpec{}, 1).geometry.ground;
   EXPECT_FALSE(flat.rough);
   EXPECT_EQ(flat.z0, 0.0);
 }
@@ -229,10 +229,10 @@ TEST(ForestGenerator, BushesArePoissonAndOnTheGround) {
   for (int s = 0; s < 200; ++s) {
     const Forest f = generate_forest(spec, static_cast<std::uint64_t>(s));
     double far = 0;
-    for (const auto& b : f.spheres) {
+    for (const auto& b : f.geometry.spheres) {
       EXPECT_GE(b.radius, spec.bush_radius.min);
       EXPECT_LE(b.radius, spec.bush_radius.max);
-      EXPECT_DOUBLE_EQ(b.center.z(), f.ground.height(b.center.x(), b.center.y()) + spec.bush_lift * b.radius);
+      EXPECT_DOUBLE_EQ(b.center.z(), f.geometry.ground.height(b.center.x(), b.center.y()) + spec.bush_lift * b.radius);
       const Eigen::Vector2d xy = b.center.head<2>();
       if ((xy - Eigen::Vector2d(0, 0)).norm() >= 3.0 && (xy - Eigen::Vector2d(spec.goal_distance, 0)).norm() >= 3.0) ++far;
     }
@@ -242,7 +242,7 @@ TEST(ForestGenerator, BushesArePoissonAndOnTheGround) {
                       test::disk_rect_area({spec.goal_distance, 0}, 3.0, lo, hi);
   const double expected = spec.bush_density * area;
   EXPECT_NEAR(mean(counts), expected, 3.0 * std::sqrt(expected / 200.0));
-  EXPECT_TRUE(generate_forest(ForestSpec{}, 3).spheres.empty());  // off by default
+  EXPECT_TRUE(generate_forest(ForestSpec{}, 3).geometry.spheres.empty());  // off by default
 }
 
 TEST(ForestGenerator, SameSeedSameForestDifferentSeedDifferent) {
@@ -251,13 +251,13 @@ TEST(ForestGenerator, SameSeedSameForestDifferentSeedDifferent) {
   spec.bush_density = 0.05;
   const Forest a = generate_forest(spec, 42), b = generate_forest(spec, 42), c = generate_forest(spec, 43);
   test::expect_same_forest(a, b);
-  ASSERT_FALSE(a.cones.empty());
-  ASSERT_FALSE(c.cones.empty());
-  EXPECT_NE(a.cones[0].a, c.cones[0].a);
-  EXPECT_NE(a.ground.heights, c.ground.heights);
-  ASSERT_FALSE(a.spheres.empty());
-  ASSERT_FALSE(c.spheres.empty());
-  EXPECT_NE(a.spheres[0].center, c.spheres[0].center);
+  ASSERT_FALSE(a.geometry.cones.empty());
+  ASSERT_FALSE(c.geometry.cones.empty());
+  EXPECT_NE(a.geometry.cones[0].a, c.geometry.cones[0].a);
+  EXPECT_NE(a.geometry.ground.heights, c.geometry.ground.heights);
+  ASSERT_FALSE(a.geometry.spheres.empty());
+  ASSERT_FALSE(c.geometry.spheres.empty());
+  EXPECT_NE(a.geometry.spheres[0].center, c.geometry.spheres[0].center);
 }
 
 TEST(ForestGenerator, IndependentOfThreads) {
@@ -296,9 +296,9 @@ TEST(ForestGenerator, TreeShapeIndependentOfOtherTrees) {
       EXPECT_EQ(t.base_xy, u.base_xy);
       ASSERT_EQ(t.cone_count, u.cone_count);
       for (std::uint32_t k = 0; k < t.cone_count; ++k) {
-        EXPECT_EQ(a.cones[t.first_cone + k].a, b.cones[u.first_cone + k].a);
-        EXPECT_EQ(a.cones[t.first_cone + k].b, b.cones[u.first_cone + k].b);
-        EXPECT_EQ(a.cones[t.first_cone + k].ra, b.cones[u.first_cone + k].ra);
+        EXPECT_EQ(a.geometry.cones[t.first_cone + k].a, b.geometry.cones[u.first_cone + k].a);
+        EXPECT_EQ(a.geometry.cones[t.first_cone + k].b, b.geometry.cones[u.first_cone + k].b);
+        EXPECT_EQ(a.geometry.cones[t.first_cone + k].ra, b.geometry.cones[u.first_cone + k].ra);
       }
     }
   }

@@ -193,12 +193,12 @@ double brute_ground(const Ground& g, const Eigen::Vector3d& p) {
 
 NearestSurface brute_trees(const Forest& f, const Eigen::Vector3d& p) {
   NearestSurface best{kInf, SurfaceKind::kNone, 0};
-  for (std::size_t k = 0; k < f.cones.size(); ++k) {
-    const double d = cone_distance(f.cones[k], p);
+  for (std::size_t k = 0; k < f.geometry.cones.size(); ++k) {
+    const double d = cone_distance(f.geometry.cones[k], p);
     if (d < best.distance) best = {d, SurfaceKind::kCone, static_cast<std::uint32_t>(k)};
   }
-  for (std::size_t k = 0; k < f.spheres.size(); ++k) {
-    const double d = sphere_distance(f.spheres[k], p);
+  for (std::size_t k = 0; k < f.geometry.spheres.size(); ++k) {
+    const double d = sphere_distance(f.geometry.spheres[k], p);
     if (d < best.distance) best = {d, SurfaceKind::kSphere, static_cast<std::uint32_t>(k)};
   }
   return best;
@@ -206,7 +206,7 @@ NearestSurface brute_trees(const Forest& f, const Eigen::Vector3d& p) {
 
 void check_against_brute_force(const ForestSpec& spec, std::uint64_t seed, int n_points, double grid_cell) {
   const Forest forest = generate_forest(spec, seed);
-  const GroundTruth gt(forest, grid_cell);
+  const GroundTruth gt(forest.geometry, grid_cell);
   Rng rng(seed * 7 + 1);
   int zero = 0, ground_nearest = 0, tree_nearest = 0;
   for (int n = 0; n < n_points; ++n) {
@@ -218,7 +218,7 @@ void check_against_brute_force(const ForestSpec& spec, std::uint64_t seed, int n
       p = Eigen::Vector3d(rng.uniform(-1, spec.length + 1), rng.uniform(-0.5 * spec.width - 1, 0.5 * spec.width + 1),
                           rng.uniform(-0.3, 4.0));
     }
-    const double g = brute_ground(forest.ground, p);
+    const double g = brute_ground(forest.geometry.ground, p);
     const NearestSurface t = brute_trees(forest, p);
     const double expected = std::min(g, t.distance);
     const NearestSurface got = gt.nearest(p);
@@ -263,11 +263,11 @@ TEST(GroundTruth, ClearanceEqualsBruteForceRough) {
 
 TEST(GroundTruth, AnalyticScene) {
   Forest f;
-  f.area_max = Eigen::Vector2d(10, 10);
-  f.cones.push_back(Cone{{5, 5, -0.5}, {5, 5, 10}, 0.5, 0.5});
-  f.spheres.push_back(Sphere{{2, 2, 1}, 0.5});
-  f.ground.z0 = -0.2;
-  const GroundTruth gt(f);
+  f.mission.area_max = Eigen::Vector2d(10, 10);
+  f.geometry.cones.push_back(Cone{{5, 5, -0.5}, {5, 5, 10}, 0.5, 0.5});
+  f.geometry.spheres.push_back(Sphere{{2, 2, 1}, 0.5});
+  f.geometry.ground.z0 = -0.2;
+  const GroundTruth gt(f.geometry);
   EXPECT_NEAR(gt.clearance({7, 5, 3}), 1.5, 1e-12);   // to the cylinder
   EXPECT_NEAR(gt.clearance({2, 2, 2}), 0.5, 1e-12);   // to the sphere
   EXPECT_NEAR(gt.clearance({9, 9, 0.3}), 0.5, 1e-12); // to the ground
@@ -280,23 +280,23 @@ TEST(GroundTruth, AnalyticScene) {
   EXPECT_EQ(gt.nearest({7, 5, 3}).kind, SurfaceKind::kCone);
   // An empty forest: only the ground.
   Forest empty;
-  const GroundTruth g0(empty);
+  const GroundTruth g0(empty.geometry);
   EXPECT_EQ(g0.clearance_to_trees({1, 2, 3}), kInf);
   EXPECT_NEAR(g0.clearance({1, 2, 3}), 3.0, 1e-12);
 }
 
 TEST(GroundTruth, RejectsBadInput) {
   Forest f;
-  f.cones.push_back(Cone{{0, 0, 0}, {0, 0, 0}, 0.1, 0.1});
-  EXPECT_THROW(GroundTruth{f}, std::invalid_argument);
-  f.cones[0] = Cone{{0, 0, 0}, {0, 0, 1}, 0.0, 0.1};
-  EXPECT_THROW(GroundTruth{f}, std::invalid_argument);
-  f.cones.clear();
-  f.spheres.push_back(Sphere{{0, 0, 0}, -1.0});
-  EXPECT_THROW(GroundTruth{f}, std::invalid_argument);
-  const GroundTruth ok(Forest{});
+  f.geometry.cones.push_back(Cone{{0, 0, 0}, {0, 0, 0}, 0.1, 0.1});
+  EXPECT_THROW(GroundTruth{f.geometry}, std::invalid_argument);
+  f.geometry.cones[0] = Cone{{0, 0, 0}, {0, 0, 1}, 0.0, 0.1};
+  EXPECT_THROW(GroundTruth{f.geometry}, std::invalid_argument);
+  f.geometry.cones.clear();
+  f.geometry.spheres.push_back(Sphere{{0, 0, 0}, -1.0});
+  EXPECT_THROW(GroundTruth{f.geometry}, std::invalid_argument);
+  const GroundTruth ok(SceneGeometry{});
   EXPECT_THROW(ok.clearance({std::nan(""), 0, 0}), std::invalid_argument);
-  EXPECT_THROW(GroundTruth(Forest{}, 0.0), std::invalid_argument);
+  EXPECT_THROW(GroundTruth(SceneGeometry{}, 0.0), std::invalid_argument);
 }
 
 }  // namespace

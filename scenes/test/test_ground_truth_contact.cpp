@@ -35,7 +35,7 @@ WeavePath random_path(Rng& rng, const ForestSpec& spec) {
 }
 
 void check_paths(const ForestSpec& spec, std::uint64_t seed, int n_paths) {
-  const GroundTruth gt(generate_forest(spec, seed));
+  const GroundTruth gt(generate_forest(spec, seed).geometry);
   Rng rng(seed + 100);
   int contacts = 0, free_paths = 0;
   for (int n = 0; n < n_paths; ++n) {
@@ -96,9 +96,9 @@ TEST(FirstContact, MatchesDenseSamplingRoughWithBushes) {
 // flying along y = 0, z = 1: contact at x = 5 - 0.8.
 TEST(FirstContact, AnalyticSegment) {
   Forest f;
-  f.area_max = Eigen::Vector2d(10, 10);
-  f.cones.push_back(Cone{{5, 0, -0.5}, {5, 0, 10}, 0.5, 0.5});
-  const GroundTruth gt(f);
+  f.mission.area_max = Eigen::Vector2d(10, 10);
+  f.geometry.cones.push_back(Cone{{5, 0, -0.5}, {5, 0, 10}, 0.5, 0.5});
+  const GroundTruth gt(f.geometry);
   const auto s = gt.first_contact_segment({0, 0, 1}, {10, 0, 1}, 0.3);
   ASSERT_TRUE(s.has_value());
   EXPECT_LE(*s, 0.42 + 1e-12);
@@ -118,7 +118,7 @@ TEST(FirstContact, AnalyticSegment) {
 }
 
 TEST(FirstContact, RejectsBadArguments) {
-  const GroundTruth gt(Forest{});
+  const GroundTruth gt(SceneGeometry{});
   const auto path = [](double t) { return Eigen::Vector3d(t, 0, 1); };
   EXPECT_THROW(gt.first_contact(path, 1.0, 0.0, 1.0, 0.1), std::invalid_argument);
   EXPECT_THROW(gt.first_contact(path, 0.0, 1.0, 0.0, 0.1), std::invalid_argument);

@@ -39,8 +39,8 @@ TEST(SceneSet, GenerateIsGenerateForest) {
     test::expect_same_forest(set.generate(i), generate_forest(r.spec, r.seed));
   }
   // Different scenes differ.
-  EXPECT_NE(set.generate(0).cones.size() + 1000 * set.generate(0).trees.size(),
-            set.generate(3).cones.size() + 1000 * set.generate(3).trees.size());
+  EXPECT_NE(set.generate(0).geometry.cones.size() + 1000 * set.generate(0).trees.size(),
+            set.generate(3).geometry.cones.size() + 1000 * set.generate(3).trees.size());
 }
 
 // A set of 3 x 10^9 scenes is only three specs: construction and at() are

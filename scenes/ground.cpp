@@ -1,4 +1,4 @@
-#include "scenes/forest.hpp"
+#include "scenes/ground.hpp"
 
 #include <algorithm>
 

@@ -4,18 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 void InputLimits::validate() const {
-  auto bad = [](const char* field, double v) {
-    throw std::invalid_argument(std::string("InputLimits.") + field + " is invalid: " +
-                                std::to_string(v));
-  };
-  if (!(std::isfinite(f_min) && f_min >= 0.0)) bad("f_min", f_min);
-  if (!(std::isfinite(f_max) && f_max > f_min)) bad("f_max", f_max);
-  if (!(std::isfinite(w_max) && w_max > 0.0)) bad("w_max", w_max);
-  if (!(std::isfinite(min_section_time) && min_section_time > 0.0))
-    bad("min_section_time", min_section_time);
+  check::non_negative("InputLimits.f_min", f_min);
+  check::greater("InputLimits.f_max", f_max, f_min, "f_min");
+  check::positive("InputLimits.w_max", w_max);
+  check::positive("InputLimits.min_section_time", min_section_time);
 }
 
 const char* to_string(InputFeasibility r) {

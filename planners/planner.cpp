@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 std::string_view to_string(PlanExit e) {
@@ -29,10 +31,10 @@ CandidateStatus PlanResult::rejected_most() const {
 }
 
 void PlannerBudget::validate() const {
-  if (!(max_candidates == -1 || max_candidates > 0))
-    throw std::invalid_argument("PlannerBudget.max_candidates is invalid: " + std::to_string(max_candidates));
-  if (!(max_time_s == -1.0 || (max_time_s > 0.0 && std::isfinite(max_time_s))))
-    throw std::invalid_argument("PlannerBudget.max_time_s is invalid: " + std::to_string(max_time_s));
+  check::require(max_candidates == -1 || max_candidates > 0, "PlannerBudget.max_candidates", "must be > 0 or -1",
+                 max_candidates);
+  check::require(max_time_s == -1.0 || (max_time_s > 0.0 && std::isfinite(max_time_s)), "PlannerBudget.max_time_s",
+                 "must be finite and > 0 or -1 [s]", max_time_s);
   if (max_candidates == -1 && max_time_s == -1.0)
     throw std::invalid_argument("PlannerBudget: max_candidates and max_time_s are both unlimited (-1)");
 }

@@ -5,13 +5,12 @@
 #include <string>
 
 #include "planners/polynomial_roots.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void VelocityLimit::validate() const {
-  if (!(std::isfinite(v_max) && v_max > 0.0)) {
-    throw std::invalid_argument("VelocityLimit.v_max is invalid: " + std::to_string(v_max));
-  }
+  check::positive("VelocityLimit.v_max", v_max);
 }
 
 namespace {

@@ -1,9 +1,13 @@
 # scenes/: the world. Embree's headers are confined to this folder's .cpp files.
 
+# The validation helpers every library's config structs use (header-only).
+add_library(rappids_check INTERFACE)
+target_include_directories(rappids_check INTERFACE ${PROJECT_SOURCE_DIR})
+
 # The camera data model the planner also uses (header-only, no Embree).
 add_library(rappids_camera_model INTERFACE)
 target_include_directories(rappids_camera_model INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids_camera_model INTERFACE Eigen3::Eigen)
+target_link_libraries(rappids_camera_model INTERFACE rappids_check Eigen3::Eigen)
 
 file(GLOB scenes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rappids_scenes ${scenes_sources})

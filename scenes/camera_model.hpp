@@ -9,6 +9,8 @@
 
 #include <Eigen/Core>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 /// Pinhole intrinsics of a depth camera in the optical frame C
@@ -25,18 +27,14 @@ struct PinholeIntrinsics {
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const {
-    auto bad = [](const char* f, double v) {
-      throw std::invalid_argument(std::string("PinholeIntrinsics.") + f +
-                                  " is invalid: " + std::to_string(v));
-    };
-    if (!(width > 0)) bad("width", width);
-    if (!(height > 0)) bad("height", height);
-    if (!(fx > 0)) bad("fx", fx);
-    if (!(fy > 0)) bad("fy", fy);
-    if (!(cx == cx)) bad("cx", cx);
-    if (!(cy == cy)) bad("cy", cy);
-    if (!(min_range > 0)) bad("min_range", min_range);
-    if (!(max_range > min_range)) bad("max_range", max_range);
+    check::require(width > 0, "PinholeIntrinsics.width", "must be > 0", width);
+    check::require(height > 0, "PinholeIntrinsics.height", "must be > 0", height);
+    check::positive("PinholeIntrinsics.fx", fx);
+    check::positive("PinholeIntrinsics.fy", fy);
+    check::finite("PinholeIntrinsics.cx", cx);
+    check::finite("PinholeIntrinsics.cy", cy);
+    check::positive("PinholeIntrinsics.min_range", min_range);
+    check::greater("PinholeIntrinsics.max_range", max_range, min_range, "min_range");
   }
 
   /// The same camera (same field of view) at another resolution: fx, cx

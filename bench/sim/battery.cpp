@@ -4,12 +4,12 @@
 #include <cmath>
 #include <string>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void BatteryParams::validate() const {
-  using namespace sim_check;
+  using namespace check;
   if (ocv_soc.size() < 2) fail("BatteryParams.ocv_soc", "needs >= 2 points; size", static_cast<double>(ocv_soc.size()));
   if (ocv_volts.size() != ocv_soc.size())
     fail("BatteryParams.ocv_volts", "must have as many points as ocv_soc; size", static_cast<double>(ocv_volts.size()));

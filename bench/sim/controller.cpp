@@ -4,12 +4,12 @@
 #include <cmath>
 #include <string>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void ControllerGains::validate() const {
-  using namespace sim_check;
+  using namespace check;
   const char* axes[3] = {"x", "y", "z"};
   for (int i = 0; i < 3; ++i) {
     positive(std::string("ControllerGains.position_kp.") + axes[i], position_kp[i]);

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <string>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void ImuParams::validate() const {
-  using namespace sim_check;
+  using namespace check;
   non_negative("ImuParams.accel_noise_sigma", accel_noise_sigma);
   non_negative("ImuParams.accel_bias_sigma", accel_bias_sigma);
   non_negative("ImuParams.gyro_noise_sigma", gyro_noise_sigma);

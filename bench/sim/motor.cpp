@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
@@ -16,7 +16,7 @@ double ThrustCurve::command(double f, double K) const {
 }
 
 void ThrustCurve::validate(const char* prefix) const {
-  using namespace sim_check;
+  using namespace check;
   const std::string p(prefix);
   positive(p + ".c0", c0);
   finite(p + ".c1", c1);
@@ -28,7 +28,7 @@ void ThrustCurve::validate(const char* prefix) const {
 }
 
 void MotorParams::validate() const {
-  using namespace sim_check;
+  using namespace check;
   curve.validate("MotorParams.curve");
   positive("MotorParams.reference_voltage_V", reference_voltage_V);
   in_range("MotorParams.voltage_exponent", voltage_exponent, 0.0, 4.0);

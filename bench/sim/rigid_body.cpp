@@ -2,12 +2,12 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void MassProperties::validate() const {
-  using namespace sim_check;
+  using namespace check;
   positive("MassProperties.mass_kg", mass_kg);
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) finite("MassProperties.inertia_B", inertia_B(i, j));

@@ -1,11 +1,11 @@
 #include "bench/sim/state_estimator.hpp"
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void StateEstimatorNoise::validate() const {
-  using namespace sim_check;
+  using namespace check;
   non_negative("StateEstimatorNoise.position_sigma_m", position_sigma_m);
   non_negative("StateEstimatorNoise.velocity_sigma_m_s", velocity_sigma_m_s);
   in_range("StateEstimatorNoise.attitude_sigma_rad", attitude_sigma_rad, 0.0, 0.5);

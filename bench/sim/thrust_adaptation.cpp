@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
@@ -24,7 +24,7 @@ ThrustAdaptationMode thrust_adaptation_mode_from_string(const std::string& name)
 }
 
 void ThrustAdaptationConfig::validate() const {
-  using namespace sim_check;
+  using namespace check;
   non_negative("ThrustAdaptationConfig.km_gain_per_s", km_gain_per_s);
   positive("ThrustAdaptationConfig.km_min", km_min);
   if (!(km_min <= 1.0)) fail("ThrustAdaptationConfig.km_min", "must be <= 1", km_min);
@@ -64,8 +64,8 @@ ThrustAdaptation::ThrustAdaptation(const ThrustAdaptationConfig& config, const M
       reference_voltage_(motor.reference_voltage_V) {
   config_.validate();
   motor.validate();
-  sim_check::positive("ThrustAdaptation mass_kg", mass_kg);
-  sim_check::positive("ThrustAdaptation gravity_m_s2", gravity_m_s2);
+  check::positive("ThrustAdaptation mass_kg", mass_kg);
+  check::positive("ThrustAdaptation gravity_m_s2", gravity_m_s2);
   fit_ = fit_hover_command(motor, hover_thrust_per_motor_, config_.fit_voltage_min_V, config_.fit_voltage_max_V,
                            config_.fit_points);
   if (!(fit_(config_.fit_voltage_min_V) > 0.0 && fit_(config_.fit_voltage_max_V) > 0.0))

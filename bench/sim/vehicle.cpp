@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 #include "scenes/random.hpp"
 
 namespace rappids {
@@ -16,8 +16,8 @@ void VehicleConfig::validate() const {
   estimator.validate();
   controller.validate();
   adaptation.validate();
-  sim_check::in_range("VehicleConfig.physics_dt_s", physics_dt_s, 1e-6, 1e-3);
-  sim_check::in_range("VehicleConfig.control_dt_s", control_dt_s, 1e-4, 1.0);
+  check::in_range("VehicleConfig.physics_dt_s", physics_dt_s, 1e-6, 1e-3);
+  check::in_range("VehicleConfig.control_dt_s", control_dt_s, 1e-4, 1.0);
 }
 
 namespace {
@@ -104,7 +104,7 @@ void Vehicle::substep(double h) {
 }
 
 void Vehicle::step_physics(double dt) {
-  if (!(std::isfinite(dt) && dt > 0.0)) sim_check::fail("Vehicle::step_physics dt", "must be finite and > 0", dt);
+  if (!(std::isfinite(dt) && dt > 0.0)) check::fail("Vehicle::step_physics dt", "must be finite and > 0", dt);
   const int n = static_cast<int>(std::ceil(dt / config_.physics_dt_s - 1e-9));
   const double h = dt / std::max(n, 1);
   for (int k = 0; k < std::max(n, 1); ++k) substep(h);
@@ -112,7 +112,7 @@ void Vehicle::step_physics(double dt) {
 
 void Vehicle::step_control(const ControlReference& reference, double t) {
   if (!std::isfinite(t) || (controlled_ && t < last_control_t_))
-    sim_check::fail("Vehicle::step_control t", "must be finite and not decrease", t);
+    check::fail("Vehicle::step_control t", "must be finite and not decrease", t);
   estimate_ = estimator_.estimate(body_.state());
   adaptation_.update_voltage(battery_.terminal_voltage_V());
   if (controlled_ && imu_count_ > 0)

@@ -2,12 +2,12 @@
 
 #include <cmath>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
 void VehicleParams::validate() const {
-  using namespace sim_check;
+  using namespace check;
   positive("VehicleParams.mass_kg", mass_kg);
   positive("VehicleParams.motor_diagonal_m", motor_diagonal_m);
   positive("VehicleParams.prop_diameter_m", prop_diameter_m);

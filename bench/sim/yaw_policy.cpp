@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bench/sim/config_check.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 
@@ -22,14 +22,14 @@ YawMode yaw_mode_from_string(const std::string& name) {
 }
 
 void YawPolicyConfig::validate() const {
-  sim_check::finite("YawPolicyConfig.fixed_yaw_rad", fixed_yaw_rad);
-  sim_check::non_negative("YawPolicyConfig.hold_distance_m", hold_distance_m);
+  check::finite("YawPolicyConfig.fixed_yaw_rad", fixed_yaw_rad);
+  check::non_negative("YawPolicyConfig.hold_distance_m", hold_distance_m);
 }
 
 YawPolicy::YawPolicy(const YawPolicyConfig& config, const Eigen::Vector3d& goal_W)
     : config_(config), goal_W_(goal_W), held_yaw_(std::remainder(config.fixed_yaw_rad, 2.0 * M_PI)) {
   config_.validate();
-  for (int i = 0; i < 3; ++i) sim_check::finite("YawPolicy goal_W", goal_W[i]);
+  for (int i = 0; i < 3; ++i) check::finite("YawPolicy goal_W", goal_W[i]);
 }
 
 double YawPolicy::desired_yaw(const Eigen::Vector3d& p_W) {

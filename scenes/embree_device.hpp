@@ -40,8 +40,9 @@ class EmbreeDevice {
   /// report an error, which this throws as std::runtime_error.
   long property(int rtc_device_property) const;
 
-  /// Shared state (Embree handle, pending error); defined in embree_scene.cpp.
-  /// Scenes keep it alive, so a scene may outlive its EmbreeDevice object.
+  /// Shared state (Embree handle, pending error); defined in
+  /// scenes/embree_internal.hpp (internal to scenes/). Scenes keep it
+  /// alive, so a scene may outlive its EmbreeDevice object.
   struct State;
 
  private:

@@ -1,12 +1,14 @@
 // The SIMD ray-frustum kernel (math: ray_frustum.hpp). Not a header: it is
-// included by scenes/embree_scene.cpp once per instruction set, each time
-// inside its own namespace and `#pragma GCC target` region, after defining
+// included by scenes/embree_cone_kernels.cpp once per instruction set, each
+// time inside its own namespace and `#pragma GCC target` region, after
+// defining
 //   RAPPIDS_KERNEL_WIDTH   doubles per SIMD register: 2 (SSE2), 4 (AVX2), 8 (AVX-512)
 //   RAPPIDS_KERNEL_SQRT(v) lane-wise square root of a VD with non-negative lanes
-// and after defining `struct ConePacket` (plain pointers into an Embree ray
-// packet). The code is written once with GCC/Clang vector extensions at the
-// register width of its target, so every copy performs the same IEEE
-// operations in the same order: results are bit-identical across ISAs.
+// and with `struct ConePacket` (embree_internal.hpp: plain pointers into an
+// Embree ray packet) in scope. The code is written once with GCC/Clang vector
+// extensions at the register width of its target, so every copy performs the
+// same IEEE operations in the same order: results are bit-identical across
+// ISAs.
 
 constexpr int kLanes = RAPPIDS_KERNEL_WIDTH;
 typedef double VD __attribute__((vector_size(kLanes * sizeof(double))));

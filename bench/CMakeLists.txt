@@ -30,8 +30,9 @@ endif()
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
                      LIBS rappids_harness)
 
-# The nightly regression comparator's own tests (Python standard library only).
+# The nightly regression comparator's own tests, and paper_effects.py's (scipy).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)
+add_test(NAME paper_effects COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_paper_effects.py)
 
 # CI's reproducibility check of the committed paper results: replay a spread
 # sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded

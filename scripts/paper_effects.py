@@ -17,13 +17,15 @@ gives the mean paired difference of continuous per-episode metrics (tracking
 error, time to goal where both reached, minimum clearance, max per-axis
 speed, planner CPU latency p50) with a normal 95 % interval (mean +-
 1.96 sd / sqrt(n)). Reads episodes.jsonl or .jsonl.gz and
-run.json; standard library only. Writes Markdown to OUT.md (default stdout).
+run.json; scipy for the binomial test. Writes Markdown to OUT.md (default stdout).
 """
 import gzip
 import json
 import math
 import os
 import sys
+
+from scipy.stats import binomtest
 
 CHANGES = ["fov-margin", "goal-progress", "thrust-command", "goal-yaw", "velocity-check", "thrust-adaptation"]
 
@@ -39,13 +41,13 @@ def records(d):
 
 
 def mcnemar_p(b, c):
-    """Exact two-sided McNemar p: binomial(b + c, 1/2), doubled tail, capped at 1."""
+    """Exact two-sided McNemar p: the binomial test of b successes in b + c
+    trials at 1/2 (scipy.stats.binomtest; for p = 1/2 its two-sided p is the
+    doubled smaller tail, capped at 1); 1 when there are no discordant pairs."""
     n = b + c
     if n == 0:
         return 1.0
-    k = min(b, c)
-    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2.0 ** n
-    return min(1.0, 2.0 * tail)
+    return float(binomtest(b, n, 0.5, alternative="two-sided").pvalue)
 
 
 def outcome(r, metric):

@@ -17,13 +17,8 @@ target_include_directories(rappids-bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(rappids-bench PRIVATE rappids_harness
                       rappids_build_info CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
 
-# Google Benchmark kernels: every micro/bm_*.cpp linked into one executable.
-file(GLOB micro_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/bm_*.cpp)
-if(micro_sources)
-  add_executable(rappids_micro ${micro_sources})
-  target_include_directories(rappids_micro PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(rappids_micro PRIVATE rappids_harness benchmark::benchmark OpenMP::OpenMP_CXX)
-endif()
+# Google Benchmark kernels and the instruction-count driver.
+add_subdirectory(micro)
 
 # Tests of the CLI and the harness (they may run the rappids-bench binary,
 # whose path they get from RAPPIDS_BINARY_DIR).

@@ -1,16 +1,36 @@
 #!/usr/bin/python3
-"""Compares a nightly run against the committed baselines (results/baselines/).
+"""Compares a nightly run: same-machine A/B timings, instruction counts, suite records.
 
-Subcommands (standard library only):
+Subcommands:
+
+  ab AB.json [--alpha 0.05] [--threshold 0.05] [--test wilcoxon|mannwhitney]
+      The interleaved A/B runs written by scripts/nightly_ab.py: per kernel
+      the samples of A (baseline build) and B (candidate build), run
+      alternately on the same pinned core, sample i of A next to sample i of
+      B. Per kernel: the median of the paired ratios B_i / A_i and a one-sided
+      test that the ratio exceeds 1 + threshold (the threshold is on the
+      ratio): Wilcoxon's signed-rank test of log(B_i / A_i) - log(1 + threshold)
+      > 0 (default; scipy.stats.wilcoxon), or Mann-Whitney's U test of
+      B > (1 + threshold) A over the unpaired samples (scipy.stats.mannwhitneyu).
+      A regression is p < alpha; "faster" the same test the other way round
+      (ratio below 1 / (1 + threshold)). The timed figure is the benchmark's
+      own: real (wall or manual) time for a run named .../real_time or
+      .../manual_time, CPU time otherwise.
+
+  counts BASELINE.json CURRENT.json [--tolerance 0.01]
+      Instruction counts of scripts/kernel_counts.py (per kernel, Ir per unit
+      under callgrind, and simulated cache misses). A regression is an Ir
+      change by more than the tolerance either way (the counts are exact, so
+      any change is real; the tolerance lets small compiler or library
+      drift through); cache-miss changes are listed, not failures.
 
   bench BASELINE.json CURRENT.json [--alpha 0.05] [--threshold 0.05]
-      Google Benchmark JSON outputs written with --benchmark_repetitions=N and
-      per-repetition entries ("run_type": "iteration"). Benchmarks are paired
-      by run_name; for each pair: the relative change of the median cpu_time
-      and the two-sided Mann-Whitney U p-value over the repetitions (as
-      Google Benchmark's tools/compare.py does). A regression is
-      p < alpha AND median slowdown > threshold. Benchmarks on one side only
-      are listed, not failures.
+      Two Google Benchmark JSON outputs with per-repetition entries, e.g. a
+      stored one against today's (history only: they may come from different
+      machines and days, which the A/B comparison exists to avoid). Per
+      benchmark the relative change of the median and the two-sided
+      Mann-Whitney U p-value (scipy); a regression is p < alpha AND median
+      slowdown > threshold.
 
   suite BASELINE_DIR CURRENT_DIR
       Run directories of `rappids-bench run` (summary.json, episodes.jsonl; a
@@ -21,8 +41,13 @@ Subcommands (standard library only):
       latency_cpu_s / latency_wall_s of every frame) a record differs from the
       baseline record with the same key, or a key is missing or added.
 
-  all BASELINE.json CURRENT.json BASELINE_DIR CURRENT_DIR [--alpha] [--threshold]
-      Both of the above in one table (what scripts/nightly runs).
+  nightly [--ab AB.json] [--counts BASELINE.json CURRENT.json]
+          [--suite BASELINE_DIR CURRENT_DIR] [--history HISTORY.jsonl]
+          [--alpha] [--threshold] [--tolerance] [--test]
+      Any of the above in one table (what scripts/nightly runs); with
+      --history, appends one JSON line: candidate and baseline commit, date,
+      machine, and per kernel the A/B ratio, p-value, medians and the
+      candidate's counts (scripts/plot_nightly_history.py plots it).
 
 Prints one aligned table of what changed (name, baseline, current, change %,
 p-value, verdict). Exit status: 0 no regression, 1 regression, 2 bad input
@@ -30,13 +55,17 @@ p-value, verdict). Exit status: 0 no regression, 1 regression, 2 bad input
 """
 
 import argparse
+import datetime
 import gzip
-import itertools
 import json
 import math
 import os
+import platform
 import statistics
 import sys
+
+import numpy as np
+from scipy import stats
 
 EXIT_OK, EXIT_REGRESSION, EXIT_BAD_INPUT = 0, 1, 2
 
@@ -65,73 +94,65 @@ class BadInput(Exception):
 
 
 # --------------------------------------------------------------------------
-# Mann-Whitney U test
+# Tests (scipy.stats)
 # --------------------------------------------------------------------------
 
-def _doubled_ranks(values):
-    """Twice the average (mid) ranks of values, 1-based, as integers (exact)."""
-    order = sorted(range(len(values)), key=lambda i: values[i])
-    ranks2 = [0] * len(values)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and values[order[j + 1]] == values[order[i]]:
-            j += 1
-        # Positions i..j (0-based) share ranks i+1..j+1; twice their mean:
-        r2 = (i + 1) + (j + 1)
-        for k in range(i, j + 1):
-            ranks2[order[k]] = r2
-        i = j + 1
-    return ranks2
-
-
-def _tie_sizes(values):
-    counts = {}
-    for v in values:
-        counts[v] = counts.get(v, 0) + 1
-    return [t for t in counts.values() if t > 1]
-
-
 def mann_whitney_u(x, y):
-    """Two-sided Mann-Whitney U test of samples x and y.
+    """Two-sided Mann-Whitney U test of samples x and y (scipy.stats.mannwhitneyu).
 
     Returns (U_x, p) with U_x = R_x - n_x (n_x + 1) / 2 (R_x: the rank sum of
-    x, mid-ranks for ties). When both samples have <= 8 values the p-value is
-    exact: all C(n, n_x) assignments of the (tied) ranks to x are enumerated
-    and p = P(|U - n_x n_y / 2| >= |U_x - n_x n_y / 2|) (the permutation
-    distribution conditional on the ties). Otherwise the normal approximation
-    with tie correction and continuity correction:
-      sigma^2 = n_x n_y / 12 * ((n + 1) - sum(t^3 - t) / (n (n - 1)))
-      z = (|U_x - n_x n_y / 2| - 0.5) / sigma,  p = 2 (1 - Phi(z)),
-    clipped to [0, 1]; p = 1 when all values are equal.
+    x, mid-ranks for ties). The p-value is exact when both samples have at
+    most EXACT_MAX_N values and no ties; otherwise the normal approximation
+    with tie and continuity correction. p = 1 when all values are equal.
     """
-    nx, ny = len(x), len(y)
-    if nx == 0 or ny == 0:
+    x, y = list(x), list(y)
+    if not x or not y:
         raise ValueError("mann_whitney_u: both samples need at least one value")
-    pooled = list(x) + list(y)
-    n = nx + ny
-    ranks2 = _doubled_ranks(pooled)
-    # Work with doubled quantities so that the exact comparison is in integers.
-    r2_x = sum(ranks2[:nx])
-    u2_x = r2_x - nx * (nx + 1)  # 2 * U_x
-    mu2 = nx * ny  # 2 * mean of U
-    u_x = u2_x / 2.0
-    dev2 = abs(u2_x - mu2)
-    if nx <= EXACT_MAX_N and ny <= EXACT_MAX_N:
-        at_least = 0
-        total = 0
-        for subset in itertools.combinations(ranks2, nx):
-            total += 1
-            if abs(sum(subset) - nx * (nx + 1) - mu2) >= dev2:
-                at_least += 1
-        return u_x, min(1.0, at_least / total)
-    ties = sum(t ** 3 - t for t in _tie_sizes(pooled))
-    var = nx * ny / 12.0 * ((n + 1) - ties / (n * (n - 1)))
-    if var <= 0.0:
-        return u_x, 1.0
-    z = (dev2 / 2.0 - 0.5) / math.sqrt(var)
-    p = math.erfc(z / math.sqrt(2.0))  # = 2 * (1 - Phi(z))
-    return u_x, max(0.0, min(1.0, p))
+    pooled = x + y
+    if all(v == pooled[0] for v in pooled):
+        return len(x) * len(y) / 2.0, 1.0
+    exact = len(x) <= EXACT_MAX_N and len(y) <= EXACT_MAX_N and len(set(pooled)) == len(pooled)
+    r = stats.mannwhitneyu(x, y, alternative="two-sided", method="exact" if exact else "asymptotic")
+    return float(r.statistic), max(0.0, min(1.0, float(r.pvalue)))
+
+
+def ratio_test(a, b, threshold, test="wilcoxon"):
+    """One-sided p-values (p_slower, p_faster) that B's figure exceeds A's by
+    more than the factor 1 + threshold (p_slower), or is below A's by more than
+    1 / (1 + threshold) (p_faster).
+
+    wilcoxon: a and b are paired (sample i of each next to each other in
+    time); Wilcoxon's signed-rank test of d_i = log(b_i / a_i) - log(1 +
+    threshold) (and + log(1 + threshold) for faster); zero differences are
+    dropped, the exact distribution is used up to 50 pairs without ties.
+    mannwhitney: unpaired; U test of b against (1 + threshold) a (and a / (1 +
+    threshold)). No usable pair / sample: p = 1.
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    shift = math.log1p(threshold)
+    if test == "wilcoxon":
+        if len(a) != len(b):
+            raise ValueError("ratio_test: paired samples of different lengths")
+        logr = np.log(b) - np.log(a)
+
+        def one_sided(d, alternative):
+            d = d[d != 0.0]
+            if len(d) == 0:
+                return 1.0
+            return float(stats.wilcoxon(d, alternative=alternative).pvalue)
+
+        return one_sided(logr - shift, "greater"), one_sided(logr + shift, "less")
+    if test == "mannwhitney":
+        la, lb = np.log(a), np.log(b)
+
+        def one_sided(x, y, alternative):
+            if np.all(np.concatenate([x, y]) == x[0]):
+                return 1.0
+            return float(stats.mannwhitneyu(y, x, alternative=alternative).pvalue)
+
+        return one_sided(la + shift, lb, "greater"), one_sided(la - shift, lb, "less")
+    raise ValueError(f"ratio_test: unknown test {test!r}")
 
 
 # --------------------------------------------------------------------------
@@ -152,8 +173,24 @@ def _load_json(path):
         raise BadInput(f"{path}: cannot read: {e}")
 
 
+def timed_figure(run_name):
+    """The field holding a benchmark's own timed figure: real_time for runs
+    named .../real_time (UseRealTime) or .../manual_time (UseManualTime),
+    cpu_time otherwise (as Google Benchmark reports them)."""
+    return "real_time" if run_name.endswith(("/real_time", "/manual_time")) else "cpu_time"
+
+
+def kernel_name(run_name):
+    """The kernel's name without the time suffix (as rappids_counts names it)."""
+    for suffix in ("/real_time", "/manual_time"):
+        if run_name.endswith(suffix):
+            return run_name[: -len(suffix)]
+    return run_name
+
+
 def load_benchmarks(path):
-    """{run_name: {"cpu_ns": [...], "unit": str}} of a Google Benchmark JSON file."""
+    """{run_name: {"ns": [...], "unit": str}} of a Google Benchmark JSON file
+    (per repetition: the timed figure, see timed_figure, in ns)."""
     doc = _load_json(path)
     if not isinstance(doc, dict) or not isinstance(doc.get("benchmarks"), list):
         raise BadInput(f"{path}: not a Google Benchmark JSON output (no \"benchmarks\" list)")
@@ -167,16 +204,51 @@ def load_benchmarks(path):
             continue
         name = b.get("run_name", b.get("name"))
         unit = b.get("time_unit", "ns")
-        cpu = b.get("cpu_time")
-        if not isinstance(name, str) or not isinstance(cpu, (int, float)) or isinstance(cpu, bool):
-            raise BadInput(f"{path}: benchmarks[{i}] lacks a name or a numeric cpu_time")
+        t = b.get(timed_figure(name)) if isinstance(name, str) else None
+        if not isinstance(name, str) or not isinstance(t, (int, float)) or isinstance(t, bool):
+            raise BadInput(f"{path}: benchmarks[{i}] lacks a name or a numeric {timed_figure(str(name))}")
         if unit not in TIME_UNIT_NS:
             raise BadInput(f"{path}: benchmarks[{i}] ({name}) has unknown time_unit {unit!r}")
-        entry = runs.setdefault(name, {"cpu_ns": [], "unit": unit})
-        entry["cpu_ns"].append(float(cpu) * TIME_UNIT_NS[unit])
+        entry = runs.setdefault(name, {"ns": [], "unit": unit})
+        entry["ns"].append(float(t) * TIME_UNIT_NS[unit])
     if not runs:
         raise BadInput(f"{path}: holds no benchmark repetitions (\"run_type\": \"iteration\")")
     return runs
+
+
+def _positive_list(v):
+    return (isinstance(v, list) and v and
+            all(isinstance(x, (int, float)) and not isinstance(x, bool) and x > 0 and math.isfinite(x) for x in v))
+
+
+def load_ab(path):
+    """The A/B document of scripts/nightly_ab.py, validated."""
+    doc = _load_json(path)
+    if not isinstance(doc, dict) or not isinstance(doc.get("kernels"), dict):
+        raise BadInput(f"{path}: not an A/B run of scripts/nightly_ab.py (no \"kernels\" object)")
+    for name, k in doc["kernels"].items():
+        if not isinstance(k, dict) or not _positive_list(k.get("a_ns")) or not _positive_list(k.get("b_ns")):
+            raise BadInput(f"{path}: kernels[{name!r}] needs positive \"a_ns\" and \"b_ns\" lists")
+        if len(k["a_ns"]) != len(k["b_ns"]):
+            raise BadInput(f"{path}: kernels[{name!r}]: {len(k['a_ns'])} A samples, {len(k['b_ns'])} B samples")
+        if k.get("unit", "ns") not in TIME_UNIT_NS:
+            raise BadInput(f"{path}: kernels[{name!r}] has unknown unit {k.get('unit')!r}")
+    for side in ("only_a", "only_b"):
+        if not isinstance(doc.get(side, []), list):
+            raise BadInput(f"{path}: {side} is not a list")
+    return doc
+
+
+def load_counts(path):
+    """{kernel: {"Ir": per unit, ...}} of a scripts/kernel_counts.py file."""
+    doc = _load_json(path)
+    if not isinstance(doc, dict) or not isinstance(doc.get("kernels"), dict):
+        raise BadInput(f"{path}: not a kernel_counts.py output (no \"kernels\" object)")
+    for name, k in doc["kernels"].items():
+        ir = k.get("Ir") if isinstance(k, dict) else None
+        if not isinstance(ir, (int, float)) or isinstance(ir, bool) or not ir > 0:
+            raise BadInput(f"{path}: kernels[{name!r}] lacks a positive \"Ir\"")
+    return doc["kernels"]
 
 
 def _open_episodes(run_dir):
@@ -346,18 +418,18 @@ def compare_bench(base_path, cur_path, alpha, threshold, report):
     for name in sorted(set(base) | set(cur)):
         if name not in cur:
             b = base[name]
-            report.add(name, _fmt_time(statistics.median(b["cpu_ns"]), b["unit"]), "-", "", "",
+            report.add(name, _fmt_time(statistics.median(b["ns"]), b["unit"]), "-", "", "",
                        "only in baseline")
             continue
         if name not in base:
             c = cur[name]
-            report.add(name, "-", _fmt_time(statistics.median(c["cpu_ns"]), c["unit"]), "", "",
+            report.add(name, "-", _fmt_time(statistics.median(c["ns"]), c["unit"]), "", "",
                        "only in current")
             continue
         b, c = base[name], cur[name]
-        mb, mc = statistics.median(b["cpu_ns"]), statistics.median(c["cpu_ns"])
+        mb, mc = statistics.median(b["ns"]), statistics.median(c["ns"])
         change = (mc - mb) / mb if mb > 0 else (0.0 if mc == mb else math.inf)
-        _, p = mann_whitney_u(b["cpu_ns"], c["cpu_ns"])
+        _, p = mann_whitney_u(b["ns"], c["ns"])
         significant = p < alpha
         if significant and change > threshold:
             verdict, regression = "REGRESSION (slower)", True
@@ -365,13 +437,85 @@ def compare_bench(base_path, cur_path, alpha, threshold, report):
             verdict, regression = "faster", False
         else:
             verdict, regression = "same", False
-        if min(len(b["cpu_ns"]), len(c["cpu_ns"])) < 2:
+        if min(len(b["ns"]), len(c["ns"])) < 2:
             verdict += " (too few repetitions for a U test)"
-        report.add(f"{name} (cpu, median of {len(b['cpu_ns'])}/{len(c['cpu_ns'])})",
+        report.add(f"{name} (median of {len(b['ns'])}/{len(c['ns'])})",
                    _fmt_time(mb, b["unit"]), _fmt_time(mc, b["unit"]),
                    f"{100.0 * change:+.1f}", f"{p:.4f}", verdict, regression)
-    report.notes.append(f"bench: regression = U-test p < {alpha:g} and median cpu_time slowdown > "
-                        f"{100.0 * threshold:g} %")
+    report.notes.append(f"bench: regression = U-test p < {alpha:g} and median slowdown > "
+                        f"{100.0 * threshold:g} % (stored timings: another day or machine is part of the change)")
+
+
+def ab_kernel_results(doc, alpha, threshold, test="wilcoxon"):
+    """{kernel name: result dict} of an A/B document (see compare_ab)."""
+    out = {}
+    for name, k in doc["kernels"].items():
+        a, b = k["a_ns"], k["b_ns"]
+        ratios = [y / x for x, y in zip(a, b)]
+        p_slow, p_fast = ratio_test(a, b, threshold, test)
+        if p_slow < alpha:
+            verdict, regression = "REGRESSION (slower)", True
+        elif p_fast < alpha:
+            verdict, regression = "faster", False
+        else:
+            verdict, regression = "same", False
+        out[name] = {"ratio": statistics.median(ratios), "ratio_min": min(ratios), "ratio_max": max(ratios),
+                     "p": p_slow if statistics.median(ratios) >= 1.0 else p_fast, "p_slower": p_slow,
+                     "p_faster": p_fast, "a_ns": statistics.median(a), "b_ns": statistics.median(b),
+                     "n": len(a), "unit": k.get("unit", "ns"), "verdict": verdict, "regression": regression}
+    return out
+
+
+def compare_ab(doc, alpha, threshold, report, test="wilcoxon"):
+    results = ab_kernel_results(doc, alpha, threshold, test)
+    for name, r in results.items():
+        report.add(f"{name} (A/B, median of {r['n']} ratios {r['ratio_min']:.3f}..{r['ratio_max']:.3f})",
+                   _fmt_time(r["a_ns"], r["unit"]), _fmt_time(r["b_ns"], r["unit"]),
+                   f"{100.0 * (r['ratio'] - 1.0):+.1f}", f"{r['p']:.4f}", r["verdict"], r["regression"])
+    for side, where in (("only_a", "only in baseline build"), ("only_b", "only in candidate build")):
+        for name in doc.get(side, []):
+            report.add(f"{name} (A/B)", "present" if side == "only_a" else "-",
+                       "present" if side == "only_b" else "-", "", "", where)
+    how = ("Wilcoxon signed-rank of the paired log ratios" if test == "wilcoxon"
+           else "Mann-Whitney U of the unpaired samples")
+    report.notes.append(f"A/B: baseline build A and candidate B interleaved on one pinned core; regression = "
+                        f"{how}, one-sided p < {alpha:g} that B/A > {1.0 + threshold:g}")
+    return results
+
+
+def compare_counts(base, cur, tolerance, report, only=None):
+    """Ir per unit of each kernel: a change beyond the relative tolerance either
+    way is a regression (a count is a golden value: an intended change is
+    accepted by refreshing the baseline); cache-miss changes are listed."""
+    names = sorted((set(base) | set(cur)) if only is None else (set(only) & (set(base) | set(cur))))
+    changed = 0
+    for name in names:
+        if name not in cur:
+            report.add(f"{name} (Ir/unit)", f"{base[name]['Ir']:.6g}", "-", "", "", "only in baseline")
+            continue
+        if name not in base:
+            report.add(f"{name} (Ir/unit)", "-", f"{cur[name]['Ir']:.6g}", "", "", "only in current")
+            continue
+        b, c = base[name]["Ir"], cur[name]["Ir"]
+        change = (c - b) / b
+        if abs(change) > tolerance:
+            verdict, regression = ("REGRESSION (more instructions)" if change > 0
+                                   else "REGRESSION (fewer instructions: refresh the counts)"), True
+        elif change != 0.0:
+            verdict, regression = f"changed (within {100.0 * tolerance:g} %)", False
+        else:
+            verdict, regression = None, False
+        if verdict:
+            changed += 1
+            report.add(f"{name} (Ir/unit)", f"{b:.6g}", f"{c:.6g}", f"{100.0 * change:+.2f}", "", verdict, regression)
+        for ev in ("D1mr", "DLmr"):
+            if ev in base[name] and ev in cur[name] and base[name][ev] != cur[name][ev]:
+                bv, cv = base[name][ev], cur[name][ev]
+                pct = f"{100.0 * (cv - bv) / bv:+.1f}" if bv > 0 else ""
+                report.add(f"{name} ({ev}/unit)", f"{bv:.4g}", f"{cv:.4g}", pct, "", "listed (cache simulation)")
+    same = len([n for n in names if n in base and n in cur]) - changed
+    report.notes.append(f"counts: {same} kernel(s) with identical instruction counts; regression = Ir per unit "
+                        f"(callgrind) changed by more than {100.0 * tolerance:g} %")
 
 
 def _fmt_rate(r):
@@ -462,30 +606,68 @@ class _Parser(argparse.ArgumentParser):
         sys.exit(EXIT_BAD_INPUT)
 
 
+def history_entry(ab_results, ab_doc, counts, report, commit=None, baseline_commit=None):
+    """One line of the nightly history: commit, date, machine, per kernel the
+    A/B ratio and the candidate's counts."""
+    kernels = {}
+    for name, r in (ab_results or {}).items():
+        kernels.setdefault(kernel_name(name), {}).update(
+            {"ratio": r["ratio"], "p": r["p"], "a_ns": r["a_ns"], "b_ns": r["b_ns"], "verdict": r["verdict"]})
+    for name, c in (counts or {}).items():
+        kernels.setdefault(name, {}).update({k: v for k, v in c.items() if k != "units"})
+    context = (ab_doc or {}).get("b", {}).get("context", {})
+    return {"schema": "rappids-bench.nightly-history.v1",
+            "date": datetime.datetime.now(datetime.timezone.utc).replace(microsecond=0).isoformat(),
+            "commit": commit or (ab_doc or {}).get("b", {}).get("commit"),
+            "baseline_commit": baseline_commit or (ab_doc or {}).get("a", {}).get("commit"),
+            "machine": {"host": context.get("host_name", platform.node()), "cpu_model": context.get("cpu_model"),
+                        "num_cpus": context.get("num_cpus"), "load_avg": context.get("load_avg"),
+                        "pinned_cpu": (ab_doc or {}).get("cpu")},
+            "regressions": report.regressions,
+            "kernels": dict(sorted(kernels.items()))}
+
+
 def _parser():
     p = _Parser(description=__doc__.split("\n\n")[0],
                 formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    def timing_options(sp):
+    def timing_options(sp, with_test=False):
         sp.add_argument("--alpha", type=_probability, default=0.05,
-                        help="U-test significance level (default 0.05)")
+                        help="significance level (default 0.05)")
         sp.add_argument("--threshold", type=_non_negative, default=0.05,
-                        help="relative median slowdown that counts, e.g. 0.05 = 5%% (default 0.05)")
+                        help="relative slowdown that counts, e.g. 0.05 = 5%% (default 0.05)")
+        if with_test:
+            sp.add_argument("--test", choices=("wilcoxon", "mannwhitney"), default="wilcoxon",
+                            help="A/B test: paired Wilcoxon signed-rank (default) or unpaired Mann-Whitney U")
 
-    b = sub.add_parser("bench", help="compare two Google Benchmark JSON outputs")
+    def tolerance_option(sp):
+        sp.add_argument("--tolerance", type=_non_negative, default=0.01,
+                        help="relative instruction-count change that fails (default 0.01)")
+
+    a = sub.add_parser("ab", help="compare the interleaved A/B samples of scripts/nightly_ab.py")
+    a.add_argument("ab")
+    timing_options(a, with_test=True)
+    c = sub.add_parser("counts", help="compare two kernel_counts.py outputs")
+    c.add_argument("baseline")
+    c.add_argument("current")
+    tolerance_option(c)
+    b = sub.add_parser("bench", help="compare two Google Benchmark JSON outputs (unpaired)")
     b.add_argument("baseline")
     b.add_argument("current")
     timing_options(b)
     s = sub.add_parser("suite", help="compare two rappids-bench run directories")
     s.add_argument("baseline_dir")
     s.add_argument("current_dir")
-    a = sub.add_parser("all", help="bench and suite in one table")
-    a.add_argument("baseline")
-    a.add_argument("current")
-    a.add_argument("baseline_dir")
-    a.add_argument("current_dir")
-    timing_options(a)
+    n = sub.add_parser("nightly", help="A/B, counts and suite in one table, appended to a history")
+    n.add_argument("--ab", metavar="AB.json")
+    n.add_argument("--counts", nargs=2, metavar=("BASELINE.json", "CURRENT.json"))
+    n.add_argument("--suite", nargs=2, metavar=("BASELINE_DIR", "CURRENT_DIR"))
+    n.add_argument("--history", metavar="HISTORY.jsonl", help="append this run's figures here")
+    n.add_argument("--commit", help="candidate commit for the history (default: the A/B file's)")
+    n.add_argument("--baseline-commit", help="baseline commit for the history (default: the A/B file's)")
+    timing_options(n, with_test=True)
+    tolerance_option(n)
     return p
 
 
@@ -493,10 +675,29 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     report = Report()
     try:
-        if args.command in ("bench", "all"):
+        if args.command == "ab":
+            compare_ab(load_ab(args.ab), args.alpha, args.threshold, report, args.test)
+        elif args.command == "counts":
+            compare_counts(load_counts(args.baseline), load_counts(args.current), args.tolerance, report)
+        elif args.command == "bench":
             compare_bench(args.baseline, args.current, args.alpha, args.threshold, report)
-        if args.command in ("suite", "all"):
+        elif args.command == "suite":
             compare_suite(args.baseline_dir, args.current_dir, report)
+        else:
+            if not (args.ab or args.counts or args.suite):
+                raise BadInput("nightly: nothing to compare (give --ab, --counts and/or --suite)")
+            ab_doc = load_ab(args.ab) if args.ab else None
+            ab_results = compare_ab(ab_doc, args.alpha, args.threshold, report, args.test) if ab_doc else None
+            counts = None
+            if args.counts:
+                counts = load_counts(args.counts[1])
+                compare_counts(load_counts(args.counts[0]), counts, args.tolerance, report)
+            if args.suite:
+                compare_suite(args.suite[0], args.suite[1], report)
+            if args.history:
+                entry = history_entry(ab_results, ab_doc, counts, report, args.commit, args.baseline_commit)
+                with open(args.history, "a", encoding="utf-8") as f:
+                    f.write(json.dumps(entry, sort_keys=True) + "\n")
     except BadInput as e:
         print(f"nightly_compare: bad input: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT

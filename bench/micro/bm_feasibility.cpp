@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "bench/micro/nightly_kernels.hpp"
 #include "planners/input_feasibility.hpp"
 #include "planners/polynomial_roots.hpp"
 #include "planners/trajectory.hpp"
@@ -15,40 +16,10 @@
 namespace rappids {
 namespace {
 
-constexpr std::size_t kBatch = 4096;  // power of two
+constexpr std::size_t kBatch = micro::InputFeasibilityKernel::kBatch;
 
-struct BoundaryConditions {
-  Eigen::Vector3d p0, v0, a0, pT;
-  double T;
-};
-
-Eigen::Vector3d uniform_vec(Rng& rng, double lo, double hi) {
-  return {rng.uniform(lo, hi), rng.uniform(lo, hi), rng.uniform(lo, hi)};
-}
-
-/// Candidates like the planner's, in the camera frame C (z forward): end
-/// points 1.5..10 m ahead in a 60 degree cone, hover-ish start, T in [1, 3] s.
-std::vector<BoundaryConditions> batch_conditions() {
-  Rng rng(derive_seed({0xfea5, kBatch}));
-  std::vector<BoundaryConditions> out;
-  for (std::size_t i = 0; i < kBatch; ++i) {
-    const double d = rng.uniform(1.5, 10.0);
-    out.push_back({Eigen::Vector3d::Zero(), uniform_vec(rng, -1.0, 1.0) + Eigen::Vector3d(0, 0, 2),
-                   uniform_vec(rng, -2.0, 2.0),
-                   Eigen::Vector3d(rng.uniform(-0.6, 0.6) * d, rng.uniform(-0.45, 0.45) * d, d),
-                   rng.uniform(1.0, 3.0)});
-  }
-  return out;
-}
-
-std::vector<Trajectory> batch_trajectories() {
-  std::vector<Trajectory> out;
-  for (const auto& b : batch_conditions()) out.emplace_back(b.p0, b.v0, b.a0, b.pT, b.T);
-  return out;
-}
-
-// Gravity in C for a level camera looking along +x_W: y_C points down.
-const Eigen::Vector3d kGravityC(0.0, 9.81, 0.0);
+std::vector<micro::BoundaryConditions> batch_conditions() { return micro::feasibility_batch_conditions(); }
+std::vector<Trajectory> batch_trajectories() { return micro::feasibility_batch_trajectories(); }
 
 void BM_TrajectoryConstruct(benchmark::State& state) {
   const auto bcs = batch_conditions();
@@ -62,15 +33,16 @@ void BM_TrajectoryConstruct(benchmark::State& state) {
 BENCHMARK(BM_TrajectoryConstruct);
 
 void BM_InputFeasibility(benchmark::State& state) {
-  const auto trs = batch_trajectories();
-  const InputLimits lim;
-  std::size_t i = 0, feasible = 0;
+  micro::InputFeasibilityKernel kernel;
+  std::size_t n = 0, feasible = 0;
   for (auto _ : state) {
-    const auto r = check_input_feasibility(trs[i++ & (kBatch - 1)], kGravityC, lim);
+    const auto r = kernel.run_once();
     feasible += r == InputFeasibility::kFeasible;
+    ++n;
     benchmark::DoNotOptimize(r);
   }
-  state.counters["feasible_frac"] = static_cast<double>(feasible) / static_cast<double>(i);
+  state.counters["feasible_frac"] = static_cast<double>(feasible) / static_cast<double>(n);
+  if (micro::planted_extra_work_percent() > 0) state.SetLabel("planted extra work (test-only build)");
 }
 BENCHMARK(BM_InputFeasibility);
 

@@ -11,12 +11,14 @@
 //   BM_InflatePyramid: time per inflation at the deepest points of candidate
 //     sections (first inflation of a frame includes the per-frame block
 //     minima); counter success = fraction that made a pyramid.
-//   BM_CollisionCheck/<image scale>: per frame 10000 candidates checked
+//   BM_CollisionCheck/<image scale>/<cap>: per frame 10000 candidates checked
 //     (pyramid making capped at 1.81 ms per frame as in the original test);
-//     ns_per_check: a second pass over them against the frame's pyramids,
-//     none made (the original's metric excluded pyramid making);
-//     ns_per_check_first_pass: the first pass, making pyramids included;
-//     both thread CPU time; pyramids = pyramids per frame.
+//     the benchmark's time (manual time, thread CPU) is a second pass over
+//     them against the frame's pyramids, none made (the original's metric
+//     excluded pyramid making): per frame of 10000 checks, and per check in
+//     ns_per_check (the figure the paper compares and the nightly gates);
+//     ns_per_check_first_pass: the first pass (after the reset), making
+//     pyramids included, thread CPU time; pyramids = pyramids per frame.
 //     Args: image scale-down (4: 160x120), pyramid cap per frame (0: none;
 //     9 is what the original made per frame within its time cap).
 //   BM_PlanFrame/<budget us>/<stage times on>: one planner run per frame with
@@ -31,6 +33,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench/micro/nightly_kernels.hpp"
 #include "planners/collision_checker.hpp"
 #include "planners/depth_monotonic.hpp"
 #include "planners/planner.hpp"
@@ -40,82 +43,27 @@
 namespace rappids {
 namespace {
 
+using micro::synthetic_camera;
+using micro::synthetic_candidates;
+using micro::synthetic_collision_config;
+using micro::SyntheticScene;
+
 constexpr int kScenes = 64;
 
-PinholeIntrinsics bench_camera(int scale_down = 1) {
-  PinholeIntrinsics K;
-  K.width = 640 / scale_down;
-  K.height = 480 / scale_down;
-  K.fx = K.fy = 386.0 / scale_down;
-  K.cx = K.width / 2.0;
-  K.cy = K.height / 2.0;
-  return K;
-}
-
-struct Scene {
-  DepthImage img;
-  Eigen::Vector3d v0, a0;
-};
-
-std::vector<Scene> make_scenes(const PinholeIntrinsics& K) {
-  Rng rng(derive_seed({0xbe9c, static_cast<std::uint64_t>(K.width)}));
-  std::vector<Scene> out;
-  for (int s = 0; s < kScenes; ++s) {
-    Scene sc;
-    sc.img = DepthImage(K.width, K.height);
-    std::fill(sc.img.mm.begin(), sc.img.mm.end(), 0xFFFF);
-    for (int j = 0; j < 2; ++j) {
-      const double cu = static_cast<double>(rng.below(K.width));
-      const double cv = static_cast<double>(K.height) / K.width * cu;
-      const double depth = rng.uniform(1.5, 3.0);
-      const double half = 0.5 * K.fx * 0.2 / depth;
-      const double th = rng.uniform(0.0, M_PI);
-      const double nx = -std::sin(th), ny = std::cos(th);
-      const auto mm = static_cast<std::uint16_t>(depth * 1000.0);
-      for (int y = 0; y < K.height; ++y)
-        for (int x = 0; x < K.width; ++x)
-          if (std::abs((x - cu) * nx + (y - cv) * ny) <= half) sc.img.at(x, y) = mm;
-    }
-    sc.v0 = Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 4));
-    sc.a0 = Eigen::Vector3d(0, -rng.uniform(-5, 5), 0);
-    out.push_back(std::move(sc));
-  }
-  return out;
-}
-
-const std::vector<Scene>& scenes(int scale_down) {
-  static const std::vector<Scene> s1 = make_scenes(bench_camera(1));
-  static const std::vector<Scene> s4 = make_scenes(bench_camera(4));
-  return scale_down == 4 ? s4 : s1;
-}
-
-CollisionCheckerConfig bench_collision(const PinholeIntrinsics& /*K*/) {
-  CollisionCheckerConfig c;
-  c.planning_radius = 0.46;
-  c.min_check_distance = 1.0;
-  c.fov_clearance = 0.26;
-  return c;
-}
-
-std::vector<Trajectory> candidates(const PinholeIntrinsics& K, const Scene& sc, Rng& rng, int n) {
-  std::vector<Trajectory> out;
-  out.reserve(n);
-  for (int i = 0; i < n; ++i) {
-    const Eigen::Vector3d pT = K.back_project(rng.uniform(0, K.width), rng.uniform(0, K.height), rng.uniform(1.5, 3.0));
-    out.emplace_back(Eigen::Vector3d::Zero(), sc.v0, sc.a0, pT, rng.uniform(2.0, 3.0));
-  }
-  return out;
+const std::vector<SyntheticScene>& scenes() {
+  static const std::vector<SyntheticScene> s1 = micro::make_synthetic_scenes(synthetic_camera(1), kScenes);
+  return s1;
 }
 
 void BM_InflatePyramid(benchmark::State& state) {
-  const PinholeIntrinsics K = bench_camera(1);
-  const auto& sc = scenes(1);
+  const PinholeIntrinsics K = synthetic_camera(1);
+  const auto& sc = scenes();
   // Deepest points of candidate trajectories (their end sections).
   std::vector<std::vector<Eigen::Vector3d>> points(kScenes);
   Rng rng(17);
   for (int s = 0; s < kScenes; ++s)
-    for (const Trajectory& t : candidates(K, sc[s], rng, 16)) points[s].push_back(t.position(t.duration()));
-  PyramidInflater inf(bench_collision(K).inflation_params());
+    for (const Trajectory& t : synthetic_candidates(K, sc[s], rng, 16)) points[s].push_back(t.position(t.duration()));
+  PyramidInflater inf(synthetic_collision_config().inflation_params());
   long n = 0, ok = 0;
   int s = 0;
   for (auto _ : state) {
@@ -142,41 +90,40 @@ double thread_cpu_ns() {
 }
 
 void BM_CollisionCheck(benchmark::State& state) {
-  const int scale = static_cast<int>(state.range(0));
-  const PinholeIntrinsics K = bench_camera(scale);
-  const auto& sc = scenes(scale);
-  std::vector<std::vector<Trajectory>> trajs(kScenes);
-  Rng rng(23);
-  for (int s = 0; s < kScenes; ++s) trajs[s] = candidates(K, sc[s], rng, 10000);
-  CollisionCheckerConfig cfg = bench_collision(K);
-  cfg.pyramid_time_budget_s = 0.00181;
-  if (state.range(1) > 0) cfg.max_pyramids = static_cast<int>(state.range(1));
-  PyramidCollisionChecker cc(cfg);
+  micro::CollisionCheckKernel::Options o;
+  o.scale_down = static_cast<int>(state.range(0));
+  o.max_pyramids = state.range(1) > 0 ? static_cast<int>(state.range(1)) : -1;
+  o.pyramid_time_budget_s = 0.00181;
+  micro::CollisionCheckKernel kernel(o);
   double first_ns = 0, frozen_ns = 0;
   long n = 0, pyramids = 0, frames = 0, free = 0;
-  int s = 0;
   for (auto _ : state) {
-    cc.reset(sc[s].img, K);
-    // Pass 1: pyramids are made as needed (thread CPU time, all included).
+    // Pass 1 (reset, pyramids made as needed): thread CPU time, reported as a counter.
     double t0 = thread_cpu_ns();
-    for (const Trajectory& t : trajs[s]) free += cc.is_collision_free(t);
+    free += kernel.begin_frame();
     first_ns += thread_cpu_ns() - t0;
-    // Pass 2: the same trajectories against the frame's pyramids, no new ones.
-    cc.set_inflation_enabled(false);
+    // Pass 2, the benchmark's (manual) time: the frame's checks against its pyramids.
     t0 = thread_cpu_ns();
-    for (const Trajectory& t : trajs[s]) benchmark::DoNotOptimize(cc.is_collision_free(t));
-    frozen_ns += thread_cpu_ns() - t0;
-    n += static_cast<long>(trajs[s].size());
-    pyramids += cc.stats().pyramids_built;
+    benchmark::DoNotOptimize(kernel.check_frame());
+    const double dt = thread_cpu_ns() - t0;
+    state.SetIterationTime(dt * 1e-9);
+    frozen_ns += dt;
+    n += kernel.candidates_per_frame();
+    pyramids += kernel.pyramids_built();
     ++frames;
-    s = (s + 1) % kScenes;
   }
+  state.SetItemsProcessed(n);
   state.counters["ns_per_check"] = frozen_ns / n;
   state.counters["ns_per_check_first_pass"] = first_ns / n;
   state.counters["pyramids"] = static_cast<double>(pyramids) / frames;
   state.counters["free"] = static_cast<double>(free) / n;
 }
-BENCHMARK(BM_CollisionCheck)->Args({1, 0})->Args({1, 9})->Args({4, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CollisionCheck)
+    ->Args({1, 0})
+    ->Args({1, 9})
+    ->Args({4, 0})
+    ->UseManualTime()
+    ->Unit(benchmark::kMicrosecond);
 
 // Exploration utility that asks for the trajectory, so that every candidate
 // is built before its cost is known (as the original RAPPIDS code does).
@@ -186,8 +133,8 @@ class EagerExploration : public ExplorationUtility {
 };
 
 void run_plan_frame(benchmark::State& state, bool eager) {
-  const PinholeIntrinsics K = bench_camera(1);
-  const auto& sc = scenes(1);
+  const PinholeIntrinsics K = synthetic_camera(1);
+  const auto& sc = scenes();
   StrategyRegistry registry = make_builtin_strategy_registry();
   registry.register_utility("eager-exploration", [](const StrategyParams&) {
     return std::unique_ptr<Utility>(new EagerExploration());
@@ -200,7 +147,7 @@ void run_plan_frame(benchmark::State& state, bool eager) {
   cfg.input_limits.f_max = 30.0;
   cfg.input_limits.w_max = 20.0;
   cfg.velocity_limit.enabled = false;
-  cfg.collision = bench_collision(K);
+  cfg.collision = synthetic_collision_config();
   cfg.budget.max_candidates = -1;
   cfg.budget.max_time_s = static_cast<double>(state.range(0)) * 1e-6;
   cfg.measure_stage_times = state.range(1) != 0;

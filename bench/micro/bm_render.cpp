@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/micro/nightly_kernels.hpp"
 #include "scenes/depth_camera.hpp"
 #include "scenes/embree_scene.hpp"
 #include "scenes/forest_generator.hpp"
@@ -28,39 +29,17 @@ ForestSpec bench_spec(double rho, bool branches, bool rough = false) {
   return spec;
 }
 
-// Body poses along the straight line start -> goal at flight height, yaw 0.
-std::vector<Eigen::Isometry3d> line_poses(const Forest& forest, int n) {
-  std::vector<Eigen::Isometry3d> poses;
-  for (int i = 0; i < n; ++i) {
-    Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-    X.translation() = forest.mission.start + (forest.mission.goal - forest.mission.start) * (static_cast<double>(i) / n);
-    poses.push_back(X);
-  }
-  return poses;
-}
-
 void run_render(benchmark::State& state, const ForestSpec& spec, int threads, DepthNoise::Kind noise,
                 const EmbreeSceneOptions& options = {}) {
-  const Forest forest = generate_forest(spec, 7);
-  const EmbreeDevice device;
-  const EmbreeScene scene(forest.geometry, device, options);
-  DepthCameraSpec cam_spec;
-  cam_spec.threads = threads;
-  cam_spec.noise.kind = noise;
-  DepthCamera camera(cam_spec);
-  const auto poses = line_poses(forest, 16);
-  DepthImage image;
-  std::size_t frame = 0;
+  micro::RenderKernel kernel(spec, threads, noise, options);
   for (auto _ : state) {
-    camera.render(scene, poses[frame % poses.size()], frame, image);
-    benchmark::DoNotOptimize(image.mm.data());
-    ++frame;
+    kernel.run_once();
+    benchmark::DoNotOptimize(kernel.image().mm.data());
   }
-  const double rays = static_cast<double>(cam_spec.intrinsics.width) * cam_spec.intrinsics.height;
-  state.counters["Mrays/s"] = benchmark::Counter(rays * 1e-6 * static_cast<double>(state.iterations()),
+  state.counters["Mrays/s"] = benchmark::Counter(kernel.rays_per_frame() * 1e-6 * static_cast<double>(state.iterations()),
                                                  benchmark::Counter::kIsRate);
-  state.counters["trees"] = static_cast<double>(forest.trees.size());
-  state.counters["cones"] = static_cast<double>(forest.geometry.cones.size());
+  state.counters["trees"] = static_cast<double>(kernel.trees());
+  state.counters["cones"] = static_cast<double>(kernel.cones());
 }
 
 void BM_RenderDepth(benchmark::State& state) {

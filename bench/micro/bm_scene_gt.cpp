@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/micro/nightly_kernels.hpp"
 #include "scenes/forest_generator.hpp"
 #include "scenes/ground_truth.hpp"
 #include "scenes/random.hpp"
@@ -37,18 +38,8 @@ BENCHMARK(BM_GenerateForestRoughGround)->Unit(benchmark::kMicrosecond);
 
 // Clearance at random flight-height points in a rho = 0.2 forest; arg 1 = rough ground.
 void BM_Clearance(benchmark::State& state) {
-  ForestSpec spec;
-  spec.density = 0.2;
-  spec.rough_ground = state.range(0) != 0;
-  const GroundTruth gt(generate_forest(spec, 1).geometry);
-  Rng rng(7);
-  std::vector<Eigen::Vector3d> points(4096);
-  for (auto& p : points) p = Eigen::Vector3d(rng.uniform(0.0, 40.0), rng.uniform(-10.0, 10.0), rng.uniform(0.5, 3.0));
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(gt.clearance(points[i]));
-    i = (i + 1) & 4095;
-  }
+  micro::ClearanceKernel kernel(state.range(0) != 0);
+  for (auto _ : state) benchmark::DoNotOptimize(kernel.run_once());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 BENCHMARK(BM_Clearance)->Arg(0)->Arg(1)->Unit(benchmark::kNanosecond);

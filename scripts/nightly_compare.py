@@ -378,7 +378,8 @@ class Report:
         if regression:
             self.regressions += 1
 
-    def print(self, out=sys.stdout):
+    def print(self, out=None):
+        out = out or sys.stdout
         header = ("name", "baseline", "current", "change %", "p-value", "verdict")
         if self.rows:
             widths = [max(len(str(r[c])) for r in [header] + self.rows) for c in range(len(header))]

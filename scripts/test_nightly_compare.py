@@ -1,14 +1,19 @@
 #!/usr/bin/python3
-"""Tests of scripts/nightly_compare.py (standard library unittest).
+"""Tests of scripts/nightly_compare.py and plot_nightly_history.py (unittest).
 
 Fixtures are built programmatically in a temporary directory: synthetic Google
-Benchmark JSON outputs (10 repetitions, baseline ~ N(100, 1.5) ns) and two tiny
-`rappids-bench run` directories. The Mann-Whitney U implementation is checked
+Benchmark JSON outputs (10 repetitions, baseline ~ N(100, 1.5) ns), A/B
+documents as scripts/nightly_ab.py writes them, instruction counts as
+kernel_counts.py writes them, and two tiny `rappids-bench run` directories.
+The tests (scipy's Mann-Whitney U and Wilcoxon signed-rank) are checked
 against values derived independently (rank-sum tables, a counting recurrence,
-hand-computed normal approximations).
+hand-computed normal approximations, the exact signed-rank distribution).
+The comparator runs in-process (main(argv)); one test runs it as a program.
 """
 
+import contextlib
 import importlib.util
+import io
 import itertools
 import json
 import math
@@ -29,7 +34,18 @@ _spec.loader.exec_module(nc)
 
 
 def run_compare(*args):
-    p = subprocess.run([PYTHON, SCRIPT, *args], capture_output=True, text=True, timeout=60)
+    """(exit status, stdout, stderr) of nightly_compare.py ARGS, run in-process."""
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            status = nc.main(list(args))
+        except SystemExit as e:  # argparse errors
+            status = e.code
+    return status, out.getvalue(), err.getvalue()
+
+
+def run_compare_program(*args):
+    p = subprocess.run([PYTHON, SCRIPT, *args], capture_output=True, text=True, timeout=120)
     return p.returncode, p.stdout, p.stderr
 
 
@@ -241,11 +257,18 @@ class BenchCompareTest(unittest.TestCase):
 
     def test_aggregates_are_ignored(self):
         runs = nc.load_benchmarks(self.base)
-        self.assertEqual(len(runs["BM_Kernel/1"]["cpu_ns"]), 10)
-        self.assertEqual(runs["BM_Kernel/1"]["cpu_ns"], self.base_times)
+        self.assertEqual(len(runs["BM_Kernel/1"]["ns"]), 10)
+        self.assertEqual(runs["BM_Kernel/1"]["ns"], self.base_times)  # cpu_time: no time suffix
+
+    def test_real_and_manual_time_runs_are_read_as_real_time(self):
+        path = write_gbench(os.path.join(self.dir, "rt.json"),
+                            {"BM_R/real_time": self.base_times, "BM_M/manual_time": self.base_times})
+        runs = nc.load_benchmarks(path)
+        self.assertEqual(runs["BM_R/real_time"]["ns"], [1.01 * t for t in self.base_times])
+        self.assertEqual(runs["BM_M/manual_time"]["ns"], [1.01 * t for t in self.base_times])
 
     def test_twenty_percent_slowdown_is_flagged(self):
-        status, out, _ = run_compare("bench", self.base, self.current(normal_sample(1, scale=1.2)))
+        status, out, _ = run_compare_program("bench", self.base, self.current(normal_sample(1, scale=1.2)))
         self.assertEqual(status, 1, out)
         self.assertIn("REGRESSION", out)
         self.assertIn("BM_Kernel/1", out)
@@ -400,6 +423,289 @@ class SuiteCompareTest(unittest.TestCase):
         self.assertEqual(run_compare("suite", self.base, self.cur(records))[0], 0)
         records[3]["end"] = "timeout"
         self.assertEqual(run_compare("suite", self.base, self.cur(records))[0], 1)
+
+
+# --------------------------------------------------------------------------
+# A/B (paired ratios)
+# --------------------------------------------------------------------------
+
+def write_ab(path, kernels, only_a=(), only_b=()):
+    """An A/B document as scripts/nightly_ab.py writes it, for {name: (a_ns, b_ns)}."""
+    doc = {"schema": "rappids-bench.ab.v1", "cpu": 0, "rounds": 10, "min_time_s": 0.5, "wall_time_s": 1.0,
+           "a": {"binary": "a/rappids_micro", "commit": "a" * 40, "context": {"host_name": "fixture"}},
+           "b": {"binary": "b/rappids_micro", "commit": "b" * 40,
+                 "context": {"host_name": "fixture", "cpu_model": "AMD EPYC", "num_cpus": 2, "load_avg": [1, 1, 1]}},
+           "kernels": {n: {"a_ns": list(a), "b_ns": list(b), "unit": "ns", "figure": "cpu_time"}
+                       for n, (a, b) in kernels.items()},
+           "only_a": list(only_a), "only_b": list(only_b)}
+    with open(path, "w") as f:
+        json.dump(doc, f)
+    return path
+
+
+def busy_pairs(seed, n=10, ratio=1.0, sd=0.01):
+    """Paired samples on a machine whose speed changes between pairs by up to 2x
+    (a competing process, another day) but alike within a pair; B = ratio * A
+    up to a small noise."""
+    rng = random.Random(seed)
+    a, b = [], []
+    for _ in range(n):
+        machine = rng.uniform(1.0, 2.0)
+        a.append(100.0 * machine * rng.gauss(1.0, sd))
+        b.append(100.0 * ratio * machine * rng.gauss(1.0, sd))
+    return a, b
+
+
+def signed_rank_p_greater(d):
+    """Exact one-sided P(W+ >= observed) of the signed-rank statistic by
+    enumerating all 2^n sign assignments (no ties, no zeros)."""
+    ranks = {v: r for r, v in enumerate(sorted(abs(x) for x in d), start=1)}
+    w = sum(ranks[abs(x)] for x in d if x > 0)
+    n = len(d)
+    count = 0
+    for signs in itertools.product((0, 1), repeat=n):
+        if sum(r for r, sg in zip(range(1, n + 1), signs) if sg) >= w:
+            count += 1
+    return count / 2 ** n
+
+
+class RatioTestTest(unittest.TestCase):
+    def test_all_ratios_above_threshold_give_the_smallest_exact_p(self):
+        a = [100.0] * 10
+        b = [100.0 * (1.2 + 0.001 * i) for i in range(10)]
+        p_slow, p_fast = nc.ratio_test(a, b, 0.05)
+        self.assertAlmostEqual(p_slow, 1 / 1024, places=12)  # every sign positive: 1 of 2^10
+        self.assertAlmostEqual(p_fast, 1.0, places=12)
+
+    def test_wilcoxon_p_matches_enumeration(self):
+        rng = random.Random(3)
+        for n in (5, 8, 10):
+            a = [rng.uniform(90, 110) for _ in range(n)]
+            b = [x * rng.uniform(0.95, 1.2) for x in a]
+            d = [math.log(y / x) - math.log(1.05) for x, y in zip(a, b)]
+            self.assertAlmostEqual(nc.ratio_test(a, b, 0.05)[0], signed_rank_p_greater(d), places=12)
+
+    def test_the_threshold_is_on_the_ratio(self):
+        a, b = busy_pairs(1, ratio=1.03, sd=0.002)
+        self.assertGreater(nc.ratio_test(a, b, 0.05)[0], 0.5)  # 3 % is below a 5 % threshold
+        self.assertLess(nc.ratio_test(a, b, 0.02)[0], 0.01)  # and above a 2 % one
+
+    def test_mann_whitney_variant(self):
+        a = normal_sample(1)
+        self.assertLess(nc.ratio_test(a, normal_sample(2, scale=1.2), 0.05, "mannwhitney")[0], 0.01)
+        self.assertGreater(nc.ratio_test(a, normal_sample(2), 0.05, "mannwhitney")[0], 0.5)
+        self.assertLess(nc.ratio_test(a, normal_sample(2, scale=0.8), 0.05, "mannwhitney")[1], 0.01)
+
+    def test_zero_differences_are_dropped(self):
+        self.assertEqual(nc.ratio_test([100.0] * 6, [100.0] * 6, 0.0), (1.0, 1.0))
+        # Pairs with ratio exactly 1 + threshold carry no sign: only the others count.
+        p = nc.ratio_test([100.0] * 6, [100.0] * 3 + [150.0] * 3, 0.0)[0]
+        self.assertAlmostEqual(p, 1 / 8, places=12)
+
+
+class AbCompareTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def ab(self, kernels, **kw):
+        return write_ab(os.path.join(self.dir, "ab.json"), kernels, **kw)
+
+    def test_busy_machine_same_code_is_not_a_regression(self):
+        # The machine's speed varies by 2x across pairs: the stored-baseline
+        # comparison (unpaired, against a quiet day's samples) cries wolf, the
+        # paired A/B does not.
+        a, b = busy_pairs(5)
+        status, out, _ = run_compare("ab", self.ab({"BM_K": (a, b)}))
+        self.assertEqual(status, 0, out)
+        self.assertNotIn("REGRESSION", out)
+        quiet = write_gbench(os.path.join(self.dir, "quiet.json"), {"BM_K": normal_sample(1)})
+        busy = write_gbench(os.path.join(self.dir, "busy.json"), {"BM_K": b})
+        self.assertEqual(run_compare("bench", quiet, busy)[0], 1)
+
+    def test_twenty_percent_slowdown_on_a_busy_machine_is_flagged(self):
+        a, b = busy_pairs(6, ratio=1.2)
+        fast_a, fast_b = busy_pairs(7)
+        status, out, _ = run_compare("ab", self.ab({"BM_Slow": (a, b), "BM_Same": (fast_a, fast_b)}))
+        self.assertEqual(status, 1, out)
+        lines = {l.split()[0]: l for l in out.splitlines() if l.startswith("BM_")}
+        self.assertIn("REGRESSION", lines["BM_Slow"])
+        self.assertRegex(lines["BM_Slow"], r"\+(19|20|21)\.\d")
+        self.assertNotIn("REGRESSION", lines["BM_Same"])
+
+    def test_faster_is_reported_not_failed(self):
+        a, b = busy_pairs(8, ratio=0.8)
+        status, out, _ = run_compare("ab", self.ab({"BM_K": (a, b)}))
+        self.assertEqual(status, 0, out)
+        self.assertIn("faster", out)
+
+    def test_one_sided_kernels_are_listed(self):
+        a, b = busy_pairs(9)
+        status, out, _ = run_compare("ab", self.ab({"BM_K": (a, b)}, only_a=["BM_Old"], only_b=["BM_New"]))
+        self.assertEqual(status, 0, out)
+        self.assertRegex(out, r"BM_Old \(A/B\).*only in baseline build")
+        self.assertRegex(out, r"BM_New \(A/B\).*only in candidate build")
+
+    def test_test_option(self):
+        a, b = busy_pairs(10, ratio=1.2)
+        status, out, _ = run_compare("ab", self.ab({"BM_K": (a, b)}), "--test", "mannwhitney")
+        self.assertIn("Mann-Whitney", out)
+        # Unpaired, the 2x machine variation hides a 20 % slowdown: the paired test is the default for that.
+        self.assertEqual(status, 0, out)
+        self.assertEqual(run_compare("ab", self.ab({"BM_K": (a, b)}))[0], 1)
+
+    def test_bad_ab_documents(self):
+        path = os.path.join(self.dir, "bad.json")
+        for doc, words in (({"kernels": {"BM_K": {"a_ns": [1, 2], "b_ns": [1]}}}, "2 A samples, 1 B"),
+                           ({"kernels": {"BM_K": {"a_ns": [1, -2], "b_ns": [1, 2]}}}, "positive"),
+                           ({"benchmarks": []}, "no \"kernels\"")):
+            with open(path, "w") as f:
+                json.dump(doc, f)
+            status, out, err = run_compare("ab", path)
+            self.assertEqual(status, 2, out + err)
+            self.assertIn(words, err)
+            self.assertIn(path, err)
+
+
+# --------------------------------------------------------------------------
+# instruction counts
+# --------------------------------------------------------------------------
+
+def write_counts(path, kernels):
+    with open(path, "w") as f:
+        json.dump({"schema": "rappids-bench.kernel-counts.v1", "provenance": {"commit": "c" * 40},
+                   "kernels": kernels}, f)
+    return path
+
+
+def counts_fixture(scale=None, miss_scale=1.0):
+    scale = scale or {}
+    k = {"BM_A": {"units": 4096, "Ir": 1830.896484375, "D1mr": 2.396, "DLmr": 2.395, "I1mr": 0.03},
+         "BM_B": {"units": 1, "Ir": 42733067.5, "D1mr": 6965.0, "DLmr": 22.0, "I1mr": 5.0}}
+    for name, f in scale.items():
+        k[name]["Ir"] *= f
+    for v in k.values():
+        v["D1mr"] *= miss_scale
+    return k
+
+
+class CountsCompareTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+        self.base = write_counts(os.path.join(self.dir, "base.json"), counts_fixture())
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def cur(self, **kw):
+        return write_counts(os.path.join(self.dir, "cur.json"), counts_fixture(**kw))
+
+    def test_identical_counts_pass(self):
+        status, out, _ = run_compare("counts", self.base, self.cur())
+        self.assertEqual(status, 0, out)
+        self.assertIn("2 kernel(s) with identical instruction counts", out)
+
+    def test_three_percent_more_instructions_is_flagged(self):
+        status, out, _ = run_compare("counts", self.base, self.cur(scale={"BM_A": 1.03}))
+        self.assertEqual(status, 1, out)
+        self.assertRegex(out, r"BM_A \(Ir/unit\).*\+3\.00 .*REGRESSION \(more instructions\)")
+        self.assertNotIn("BM_B (Ir", out)
+
+    def test_fewer_instructions_beyond_tolerance_is_flagged_too(self):
+        status, out, _ = run_compare("counts", self.base, self.cur(scale={"BM_B": 0.97}))
+        self.assertEqual(status, 1, out)
+        self.assertIn("fewer instructions: refresh the counts", out)
+
+    def test_change_within_tolerance_is_listed(self):
+        status, out, _ = run_compare("counts", self.base, self.cur(scale={"BM_A": 1.005}))
+        self.assertEqual(status, 0, out)
+        self.assertIn("changed (within 1 %)", out)
+        self.assertEqual(run_compare("counts", self.base, self.cur(scale={"BM_A": 1.005}),
+                                     "--tolerance", "0.001")[0], 1)
+
+    def test_cache_miss_changes_are_listed_not_failed(self):
+        status, out, _ = run_compare("counts", self.base, self.cur(miss_scale=1.5))
+        self.assertEqual(status, 0, out)
+        self.assertRegex(out, r"BM_A \(D1mr/unit\).*\+50\.0.*listed")
+
+    def test_one_sided_kernels(self):
+        k = counts_fixture()
+        del k["BM_B"]
+        k["BM_C"] = {"units": 1, "Ir": 10.0}
+        status, out, _ = run_compare("counts", self.base, write_counts(os.path.join(self.dir, "c.json"), k))
+        self.assertEqual(status, 0, out)
+        self.assertRegex(out, r"BM_B .*only in baseline")
+        self.assertRegex(out, r"BM_C .*only in current")
+
+    def test_bad_counts(self):
+        bad = write_counts(os.path.join(self.dir, "bad.json"), {"BM_A": {"units": 1}})
+        status, out, err = run_compare("counts", self.base, bad)
+        self.assertEqual(status, 2, out + err)
+        self.assertIn("BM_A", err)
+        self.assertIn(bad, err)
+
+
+# --------------------------------------------------------------------------
+# nightly (all in one) and the history
+# --------------------------------------------------------------------------
+
+class NightlyHistoryTest(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+        self.history = os.path.join(self.dir, "history.jsonl")
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def nightly(self, ratio, seed, ir_scale=1.0):
+        ab = write_ab(os.path.join(self.dir, f"ab{seed}.json"),
+                      {"BM_A": busy_pairs(seed, ratio=ratio), "BM_B/real_time": busy_pairs(seed + 100)})
+        base = write_counts(os.path.join(self.dir, "base.json"), counts_fixture())
+        cur = write_counts(os.path.join(self.dir, f"cur{seed}.json"), counts_fixture(scale={"BM_A": ir_scale}))
+        return run_compare("nightly", "--ab", ab, "--counts", base, cur, "--history", self.history,
+                           "--commit", f"{seed:040d}", "--baseline-commit", "a" * 40)
+
+    def test_history_lines_are_appended_with_ratios_and_counts(self):
+        status, out, _ = self.nightly(1.0, 1)
+        self.assertEqual(status, 0, out)
+        status, out, _ = self.nightly(1.2, 2, ir_scale=1.2)
+        self.assertEqual(status, 1, out)
+        with open(self.history) as f:
+            rows = [json.loads(l) for l in f]
+        self.assertEqual(len(rows), 2)
+        first, second = rows
+        self.assertEqual(first["commit"], f"{1:040d}")
+        self.assertEqual(first["baseline_commit"], "a" * 40)
+        self.assertEqual(first["machine"]["host"], "fixture")
+        self.assertEqual(first["machine"]["cpu_model"], "AMD EPYC")
+        self.assertEqual(first["regressions"], 0)
+        self.assertRegex(first["date"], r"^\d{4}-\d\d-\d\dT")
+        # Time suffixes are dropped, so A/B kernels and counted kernels share a name.
+        self.assertEqual(set(first["kernels"]), {"BM_A", "BM_B"})
+        self.assertAlmostEqual(first["kernels"]["BM_A"]["ratio"], 1.0, delta=0.02)
+        self.assertEqual(first["kernels"]["BM_A"]["Ir"], 1830.896484375)
+        self.assertEqual(second["regressions"], 2)  # A/B and counts
+        self.assertAlmostEqual(second["kernels"]["BM_A"]["ratio"], 1.2, delta=0.02)
+        self.assertTrue(second["kernels"]["BM_A"]["verdict"].startswith("REGRESSION"))
+        self.assertAlmostEqual(second["kernels"]["BM_A"]["Ir"], 1.2 * 1830.896484375)
+
+    def test_plot_of_the_history(self):
+        for i, r in enumerate((1.0, 1.01, 1.2)):
+            self.nightly(r, i + 1, ir_scale=r)
+        png = os.path.join(self.dir, "history.png")
+        p = subprocess.run([PYTHON, os.path.join(HERE, "plot_nightly_history.py"), self.history, png],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(png, "rb") as f:
+            self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+
+    def test_nothing_to_compare_is_bad_input(self):
+        self.assertEqual(run_compare("nightly")[0], 2)
 
 
 # --------------------------------------------------------------------------

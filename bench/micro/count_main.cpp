@@ -32,8 +32,8 @@
 namespace rappids::micro {
 namespace {
 
-/// One counted kernel: make() sets it up and returns its measured work as
-/// (prepare, run): per unit, prepare() runs uncounted, then run() counted.
+/// One counted kernel: make_and_run(units) sets it up (uncounted) and counts
+/// `units` units of its work with count().
 struct CountedKernel {
   std::string name;
   long units;

@@ -92,6 +92,22 @@ std::vector<Section> build_sections(const Summary& s) {
          g.candidates_per_frame.n ? fixed(g.candidates_per_frame.mean, 1) : "n/a",
          std::to_string(g.frames_without_trajectory) + " / " + std::to_string(g.frames_planned)});
   }
+  // Error episodes (not results, outside every rate) get a column where any occur.
+  for (Section& sec : out) {
+    bool any = false;
+    for (const auto& g : s.groups) any = any || (g.scene_set == sec.scene_set && g.ends.error > 0);
+    if (!any) continue;
+    sec.groups.header.insert(sec.groups.header.begin() + 2, "errors (not in rates)");
+    std::size_t row = 0;
+    for (const auto& g : s.groups) {
+      if (g.scene_set != sec.scene_set) continue;
+      auto& cells = sec.groups.rows[row++];
+      cells.insert(cells.begin() + 2, std::to_string(g.ends.error));
+    }
+    const std::string note = "Error episodes ended in an exception (see end_message in episodes.jsonl); "
+                             "they are no result and count in no rate: resume the run to retry them.";
+    sec.groups.note = sec.groups.note.empty() ? note : note + " " + sec.groups.note;
+  }
   for (const auto& c : s.comparisons) {
     section_for(c.scene_set).comparisons.rows.push_back(
         {c.variant_a, c.variant_b, std::to_string(c.n_pairs), mcnemar_cell(c.success),

@@ -1,35 +1,19 @@
 // write_reports: the four report files, each written atomically.
-#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <system_error>
 
+#include "metrics/file_write.hpp"
 #include "metrics/report.hpp"
 
 namespace rappids {
 namespace {
 
 void write_atomically(const std::filesystem::path& path, const std::string& content) {
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("write_reports: cannot open '" + tmp.string() + "' for writing");
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error("write_reports: writing '" + tmp.string() + "' failed");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw std::runtime_error("write_reports: cannot rename '" + tmp.string() + "' to '" + path.string() +
-                             "': " + ec.message());
+  try {
+    write_file_atomic(path, content);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(std::string("write_reports: ") + e.what());
   }
 }
 

@@ -55,6 +55,7 @@ std::map<PairKey, const EpisodeRecord*> index_of(const std::vector<EpisodeRecord
   std::map<PairKey, const EpisodeRecord*> idx;
   for (const auto& e : episodes) {
     if (e.variant != variant || e.scene_set != scene_set) continue;
+    if (e.end == EpisodeEnd::kError) continue;  // not a result: never paired
     if (!idx.emplace(PairKey{e.scene_seed, e.episode}, &e).second) {
       throw std::invalid_argument("compare_paired: variant '" + variant + "' has two episodes on scene_set '" +
                                   scene_set + "', seed " + std::to_string(e.scene_seed) + ", episode " +
@@ -124,6 +125,7 @@ GroupSummary summarize_group(const std::vector<const EpisodeRecord*>& episodes) 
       case EpisodeEnd::kDiverged: ++g.ends.diverged; break;
       case EpisodeEnd::kError: ++g.ends.error; break;
     }
+    if (e->end == EpisodeEnd::kError) continue;  // not a result: in no rate or statistic
     if (collision_free(*e)) ++n_cf;
     if (e->end == EpisodeEnd::kReached) ttg.push_back(e->time_to_goal_s);
     path.push_back(e->path_length_m);
@@ -144,8 +146,9 @@ GroupSummary summarize_group(const std::vector<const EpisodeRecord*>& episodes) 
       if (!std::isnan(f.latency_wall_s)) lat_wall.push_back(f.latency_wall_s);
     }
   }
-  g.success = rate(g.ends.reached, g.n);
-  g.collision_free = rate(n_cf, g.n);
+  const std::uint64_t results = g.n - g.ends.error;
+  g.success = rate(g.ends.reached, results);
+  g.collision_free = rate(n_cf, results);
   g.time_to_goal_s = sample_stats(std::move(ttg));
   g.path_length_m = sample_stats(std::move(path));
   g.mean_speed_mps = sample_stats(std::move(speed));

@@ -47,10 +47,13 @@ struct EndCounts {
 struct GroupSummary {
   std::string variant;
   std::string scene_set;
-  std::uint64_t n = 0;          ///< episodes
+  std::uint64_t n = 0;          ///< episodes, error episodes included
   EndCounts ends;
-  RateEstimate success;         ///< end == reached
-  RateEstimate collision_free;  ///< end != collision and end != error
+  // An error episode (the run threw: out of memory, a bug) is not a result:
+  // it is counted in n and ends.error only, and left out of every rate,
+  // statistic and pairing below.
+  RateEstimate success;         ///< end == reached, over the n - ends.error results
+  RateEstimate collision_free;  ///< end != collision, over the n - ends.error results
   SampleStats time_to_goal_s;   ///< over successful episodes [s]
   SampleStats path_length_m;
   SampleStats mean_speed_mps;

@@ -23,6 +23,10 @@ struct PinholeIntrinsics {
   double min_range = 0.1;   ///< nearest z-depth the sensor reports [m]
   double max_range = 10.0;  ///< farthest z-depth the sensor reports [m]
 
+  /// Largest image accepted (a guard against typos such as 16384 x 16384:
+  /// every frame holds width*height depths, and episodes keep frames).
+  static constexpr long long kMaxPixels = 4096LL * 4096LL;
+
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const {
     auto bad = [](const char* f, double v) {
@@ -31,6 +35,11 @@ struct PinholeIntrinsics {
     };
     if (!(width > 0)) bad("width", width);
     if (!(height > 0)) bad("height", height);
+    if (static_cast<long long>(width) * height > kMaxPixels)
+      throw std::invalid_argument("PinholeIntrinsics width x height is invalid: " + std::to_string(width) + " x " +
+                                  std::to_string(height) + " = " +
+                                  std::to_string(static_cast<long long>(width) * height) +
+                                  " pixels, more than the limit " + std::to_string(kMaxPixels) + " (4096 x 4096)");
     if (!(fx > 0)) bad("fx", fx);
     if (!(fy > 0)) bad("fy", fy);
     if (!(cx == cx)) bad("cx", cx);

@@ -10,7 +10,15 @@ namespace {
 constexpr double kHalfPi = 1.5707963267948966;
 // Sanity caps so a typo cannot exhaust memory.
 constexpr double kMaxExpectedCount = 1e6;   // trees or bushes per scene
-constexpr double kMaxGroundVertices = 1e8;
+
+[[noreturn]] void too_costly(const std::string& field, double value, const std::string& what, double asked,
+                             double limit, const std::string& how) {
+  std::ostringstream os;
+  os.precision(3);
+  os << "ForestSpec." << field << " is invalid: " << value << " (the scene would hold about " << asked << " " << what
+     << ": " << how << "; the limit is " << limit << ")";
+  throw std::invalid_argument(os.str());
+}
 
 [[noreturn]] void fail(const std::string& field, double value, const char* rule) {
   std::ostringstream os;
@@ -81,17 +89,38 @@ void ForestSpec::validate() const {
   check_positive_range("ground_wavelength", ground_wavelength);
   check_positive("ground_cell", ground_cell);
   check_nonnegative("ground_margin", ground_margin);
-  if (rough_ground) {
-    const double nx = (length + 2.0 * ground_margin) / ground_cell + 2.0;
-    const double ny = (width + 2.0 * ground_margin) / ground_cell + 2.0;
-    if (nx * ny > kMaxGroundVertices)
-      fail("ground_cell", ground_cell, "height field would exceed 1e8 vertices");
-  }
-
   check_nonnegative("clearing_radius", clearing_radius);
   check_nonnegative("flight_height", flight_height);
   check_positive("goal_distance", goal_distance);
   if (goal_distance > length) fail("goal_distance", goal_distance, "must be <= length");
+
+  // What the scene costs, from the spec alone: refused before anything is built.
+  const SceneCost c = cost();
+  if (c.shapes > SceneCost::kMaxShapes)
+    too_costly("density", density, "shapes", c.shapes, SceneCost::kMaxShapes,
+               "expected trees x (1 + mean branch_count) + bushes = " + std::to_string(static_cast<long long>(c.trees)) +
+                   " x " + std::to_string(1.0 + 0.5 * (branch_count.min + branch_count.max)) + " + " +
+                   std::to_string(static_cast<long long>(c.bushes)));
+  if (c.ground_vertices > SceneCost::kMaxGroundVertices)
+    too_costly("ground_cell", ground_cell, "ground vertices", c.ground_vertices, SceneCost::kMaxGroundVertices,
+               "rough ground over the area plus ground_margin at ground_cell " + std::to_string(ground_cell) + " m");
+  if (c.bytes > SceneCost::kMaxBytes)
+    too_costly("density", density, "bytes", c.bytes, SceneCost::kMaxBytes, "1500 per shape plus 48 per ground vertex");
+}
+
+SceneCost ForestSpec::cost() const {
+  SceneCost c;
+  const double area = length * width;
+  c.trees = density * area;
+  c.bushes = bush_density * area;
+  c.shapes = c.trees * (1.0 + 0.5 * (static_cast<double>(branch_count.min) + branch_count.max)) + c.bushes;
+  if (rough_ground) {
+    const double nx = (length + 2.0 * ground_margin) / ground_cell + 2.0;
+    const double ny = (width + 2.0 * ground_margin) / ground_cell + 2.0;
+    c.ground_vertices = nx * ny;
+  }
+  c.bytes = c.shapes * SceneCost::kBytesPerShape + c.ground_vertices * SceneCost::kBytesPerGroundVertex;
+  return c;
 }
 
 std::vector<std::string> ForestSpec::preset_names() { return {"sparse", "medium", "dense"}; }

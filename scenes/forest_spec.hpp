@@ -28,6 +28,26 @@ struct IntInterval {
   int max = 0;
 };
 
+/// What a scene of a spec costs, estimated from the spec alone (expected
+/// values of the Poisson counts), so that validate() can refuse a scene
+/// that would exhaust memory before anything is built.
+struct SceneCost {
+  double trees = 0;            ///< expected trees, density x area
+  double bushes = 0;           ///< expected bushes
+  double shapes = 0;           ///< trees x (1 + mean branches) + bushes: cones and spheres
+  double ground_vertices = 0;  ///< rough ground height-field vertices (0 for flat ground)
+  double bytes = 0;            ///< estimated peak memory of the built scene [bytes]
+
+  /// Measured peak memory per shape (forest, ground truth grid, Embree BVH;
+  /// 1e6 trees of 0..6 branches took over 6 GB) and per ground vertex (the
+  /// 1e8-vertex ground took 4.7 GB) [bytes].
+  static constexpr double kBytesPerShape = 1500.0;
+  static constexpr double kBytesPerGroundVertex = 48.0;
+  static constexpr double kMaxShapes = 1e6;          ///< expected shapes per scene
+  static constexpr double kMaxGroundVertices = 2e7;  ///< height-field vertices
+  static constexpr double kMaxBytes = 2e9;           ///< estimated bytes per scene
+};
+
 struct ForestSpec {
   // --- area -----------------------------------------------------------------
   double length = 40.0;         ///< extent of the area along +x, from x = 0 [m]
@@ -68,7 +88,12 @@ struct ForestSpec {
 
   /// Throws std::invalid_argument naming the first bad field and its value,
   /// e.g. "ForestSpec.density is invalid: -1 (must be finite and >= 0)".
+  /// Also refuses a scene whose cost() exceeds a SceneCost limit, naming
+  /// what was asked for and the limit.
   void validate() const;
+
+  /// The scene's estimated cost (meaningful once the fields are valid).
+  SceneCost cost() const;
 
   /// Named families: "sparse" (rho = 0.05), "medium" (0.1), "dense" (0.2);
   /// all other fields default. Unknown name -> std::invalid_argument listing

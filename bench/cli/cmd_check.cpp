@@ -203,17 +203,17 @@ void add_check_command(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   sub->add_option("--scenes-count", o->scenes_count,
                   "scenes per source (default: 200 synthetic, 30 forest)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
   sub->add_option("--forest-scenes-count", o->forest_scenes_count, "forest scenes (overrides --scenes-count)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
   sub->add_option("--seed", o->seed, "seed of scenes, states and trajectories")
       ->check(seed_validator())
       ->capture_default_str();
   sub->add_option("--trajectories", o->trajectories, "conservativeness: trajectories per scene")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   sub->add_option("--timing-trajectories", o->timing_trajectories, "timing: trajectories per scene")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   sub->add_option("--no-return", o->no_return, "pixels without return: free (sky) | occupied (dropout)")
       ->capture_default_str();
@@ -222,7 +222,7 @@ void add_check_command(CLI::App& app, const std::string& command_line) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_flag("--vertical-strips", o->vertical, "synthetic strips vertical instead of at random angles");
-  sub->add_option("--out", o->out, "output directory")->capture_default_str();
+  sub->add_option("--out", o->out, "output directory")->capture_default_str()->check(kNotEmpty);
   sub->callback([o, &command_line] {
     o->command_line = command_line;
     run_check(*o);

@@ -20,7 +20,7 @@ namespace {
 struct FlyOptions {
   SceneSelection scene;
   std::string variant = "paper";
-  std::uint64_t episode_seed = 1;
+  std::uint64_t episode_seed = 1;  ///< 0 .. 2^64-1 (a negative value is refused, not wrapped)
   double time_limit_s = 40.0;
   int candidates = 1000;
   std::string noise = "off";
@@ -78,11 +78,13 @@ void add_fly_command(CLI::App& app, const std::string& command_line) {
   add_scene_selection(sub, o->scene);
   sub->add_option("--variant", o->variant, "planner variant (rappids, paper, rappids+<change>, paper-<change>)")
       ->capture_default_str();
-  sub->add_option("--episode-seed", o->episode_seed, "seed of the episode's noise and sampling")->capture_default_str();
+  sub->add_option("--episode-seed", o->episode_seed, "seed of the episode's noise and sampling (0 to 2^64-1)")
+      ->check(seed_validator())
+      ->capture_default_str();
   sub->add_option("--time-limit", o->time_limit_s, "simulated time limit [s]")->capture_default_str();
   sub->add_option("--candidates", o->candidates, "planner budget: candidates per frame")->capture_default_str();
   sub->add_option("--noise", o->noise, "depth noise: off | stereo")->capture_default_str();
-  sub->add_option("--out", o->out, "output directory")->capture_default_str();
+  sub->add_option("--out", o->out, "output directory")->capture_default_str()->check(kNotEmpty);
   sub->callback([o, &command_line] {
     o->command_line = command_line;
     run_fly(*o);

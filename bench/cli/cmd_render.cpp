@@ -4,6 +4,7 @@
 // provenance).
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -66,8 +67,22 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r\n") - b + 1);
 }
 
+/// The largest |coordinate| of a pose [m]: far beyond any forest, and small
+/// enough that rays stay within Embree's float precision.
+constexpr double kMaxPoseCoordinate = 1e6;
+/// The most frames one render writes (--line or poses).
+constexpr int kMaxRenderFrames = 10000;
+
+bool looks_numeric(const std::string& field) {
+  return !field.empty() && (std::isdigit(static_cast<unsigned char>(field[0])) || field[0] == '-' ||
+                            field[0] == '+' || field[0] == '.');
+}
+
 /// Reads "x,y,z,yaw_rad" lines; blank lines and lines starting with '#' are
-/// skipped, as is a first line that is a header (not numeric).
+/// skipped, as is a first line that is a header (no field looks like a
+/// number, e.g. "x,y,z,yaw_rad"). Any other line that is not four finite
+/// numbers, with |x|, |y|, |z| <= kMaxPoseCoordinate, is an error naming the
+/// line.
 std::vector<Pose> read_poses_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read poses file '" + path + "'");
@@ -94,7 +109,8 @@ std::vector<Pose> read_poses_csv(const std::string& path) {
       }
     }
     if (!ok) {
-      if (first_content && fields.size() == 4) {  // a header line such as "x,y,z,yaw_rad"
+      const bool header = first_content && fields.size() == 4 && std::none_of(fields.begin(), fields.end(), looks_numeric);
+      if (header) {  // a header line such as "x,y,z,yaw_rad"
         first_content = false;
         continue;
       }
@@ -102,6 +118,14 @@ std::vector<Pose> read_poses_csv(const std::string& path) {
                                   ": expected 4 finite numbers x,y,z,yaw_rad, got \"" + t + "\"");
     }
     first_content = false;
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(v[i]) > kMaxPoseCoordinate)
+        throw std::invalid_argument("poses file '" + path + "' line " + std::to_string(line_no) + ": " + "xyz"[i] +
+                                    " = " + fields[static_cast<std::size_t>(i)] + " is out of range (|" + "xyz"[i] +
+                                    "| must be <= 1e6 m)");
+    if (poses.size() >= static_cast<std::size_t>(kMaxRenderFrames))
+      throw std::invalid_argument("poses file '" + path + "' holds more than " + std::to_string(kMaxRenderFrames) +
+                                  " poses (the most one render writes)");
     Pose pose;
     pose.p = Eigen::Vector3d(v[0], v[1], v[2]);
     pose.yaw = v[3];
@@ -271,7 +295,7 @@ void add_render_command(CLI::App& app, const std::string& command_line) {
                 "previews and DIR/render.json");
   add_scene_selection(sub, opts->scene);
   auto* line = sub->add_option("--line", opts->line, "Number of frames along the start -> goal line, 1 m above ground, yaw 0")
-                   ->check(CLI::Range(1, 1000000))
+                   ->check(CLI::Range(1, kMaxRenderFrames))
                    ->capture_default_str();
   auto* poses = sub->add_option("--poses", opts->poses_file, "CSV file of body poses: x,y,z,yaw_rad per line")
                     ->check(CLI::ExistingFile);
@@ -280,7 +304,7 @@ void add_render_command(CLI::App& app, const std::string& command_line) {
   sub->add_option("--threads", opts->threads, "Render threads")->check(CLI::Range(1, 256))->capture_default_str();
   sub->add_option("--noise-seed", opts->noise_seed, "Seed of the depth noise (frame i uses derive_seed({seed, i}))")
       ->capture_default_str();
-  sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_option("--out", opts->out, "Output directory")->capture_default_str()->check(kNotEmpty);
   sub->add_flag("--no-preview", opts->no_preview, "Do not write the false-colour depth_NNNN_preview.png files");
   sub->callback([opts, &command_line] {
     opts->command_line = command_line;

@@ -255,7 +255,7 @@ void add_replay_command(CLI::App& app, const std::string& command_line) {
   auto* sample = sub->add_option(
       "--sample", o->sample,
       "instead of keys: N episodes spread over the variants and scene sets (rule: bench/harness/replay.hpp)");
-  sub->add_option("--out", o->out, "output directory (required; created if missing; per-key files overwritten)");
+  sub->add_option("--out", o->out, "output directory (required; created if missing; per-key files overwritten)")->check(kNotEmpty);
   sub->add_flag("--frames", o->frames, "record per-frame logs even if the suite does not");
   sub->add_option("--compare", o->compare,
                   "run directory to compare with (run.json + episodes.jsonl or episodes.jsonl.gz)");

@@ -79,7 +79,7 @@ void add_scene_command(CLI::App& app, const std::string& command_line) {
   auto opts = std::make_shared<SceneOptions>();
   auto* sub = app.add_subcommand("scene", "Generate one forest scene; write scene.obj, map.png and scene.json");
   add_scene_selection(sub, opts->scene);
-  sub->add_option("--out", opts->out, "Output directory")->capture_default_str();
+  sub->add_option("--out", opts->out, "Output directory")->capture_default_str()->check(kNotEmpty);
   sub->add_flag("--no-obj", opts->no_obj, "Do not write scene.obj");
   sub->callback([opts, &command_line] {
     opts->command_line = command_line;

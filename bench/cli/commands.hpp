@@ -18,4 +18,9 @@ void add_run_commands(CLI::App& app, const std::string& command_line);   // cmd_
 void add_check_command(CLI::App& app, const std::string& command_line);  // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
 void add_replay_command(CLI::App& app, const std::string& command_line);  // cmd_replay.cpp: rerun suite episodes, compare
 
+/// Option check: a given value must not be empty (`--out ""` is an error,
+/// not the default).
+inline const CLI::Validator kNotEmpty(
+    [](const std::string& v) { return v.empty() ? std::string("must not be empty") : std::string(); }, "NONEMPTY");
+
 }  // namespace rappids::cli

@@ -3,6 +3,7 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <mutex>
@@ -80,20 +81,31 @@ BatchStats run_batch(const BatchWork& work, const BatchOptions& options) {
   }
 
   std::unordered_set<std::string> done;
+  std::size_t retried = 0;
   if (options.resume) {
-    for (const auto& r : read_jsonl(options.out_file, /*repair=*/true)) {
+    std::vector<nlohmann::json> kept;
+    for (auto& r : read_jsonl(options.out_file, /*repair=*/true)) {
       const std::string key = r.value("key", "");
       if (!index_of.count(key))
         throw std::runtime_error(options.out_file.string() + " holds a record with key '" + key +
                                  "' that is not an episode of this run (another suite?)");
-      done.insert(key);
+      if (work.is_error && work.is_error(r)) {
+        ++retried;
+        continue;
+      }
+      if (!done.insert(key).second)
+        throw std::runtime_error(options.out_file.string() + " holds two records of '" + key + "'");
+      kept.push_back(std::move(r));
     }
+    // Error records are not results: drop them, so their jobs run again.
+    if (retried > 0) write_jsonl_atomic(options.out_file, kept, options.write);
   } else if (std::filesystem::exists(options.out_file) && std::filesystem::file_size(options.out_file) > 0) {
     throw std::runtime_error(options.out_file.string() +
                              " already holds records: pass --resume to finish that run, or choose another --out");
   }
 
   BatchStats stats;
+  stats.retried = retried;
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < work.keys.size(); ++i) {
     if (!options.shard.contains(i)) continue;
@@ -105,16 +117,18 @@ BatchStats run_batch(const BatchWork& work, const BatchOptions& options) {
     }
   }
 
-  JsonlAppender out(options.out_file);
+  JsonlAppender out(options.out_file, options.write);
   ProgressReporter progress(pending.size(), options.progress, options.progress_interval_s);
   std::mutex out_mutex;
-  std::string first_io_error;
+  std::string first_io_error;  // set once; no record is appended after it
+  std::atomic<bool> stop{false};
   const auto start = Clock::now();
   const int threads = options.threads > 0 ? options.threads : omp_get_num_procs();
   const auto n = static_cast<std::ptrdiff_t>(pending.size());
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::ptrdiff_t j = 0; j < n; ++j) {
+    if (stop.load()) continue;  // a write failed: start nothing new
     const std::size_t i = pending[static_cast<std::size_t>(j)];
     nlohmann::json record;
     bool failed = false;
@@ -127,10 +141,13 @@ BatchStats run_batch(const BatchWork& work, const BatchOptions& options) {
     record["key"] = work.keys[i];
     const bool ok = !failed && work.success && work.success(record);
     std::lock_guard<std::mutex> lock(out_mutex);
+    if (!first_io_error.empty()) continue;  // finished after the failed write: not recorded
     try {
       out.append(record);
     } catch (const std::exception& e) {
-      if (first_io_error.empty()) first_io_error = e.what();
+      first_io_error = e.what();
+      stop.store(true);
+      continue;
     }
     ++stats.ran;
     if (failed) ++stats.errors;
@@ -138,7 +155,10 @@ BatchStats run_batch(const BatchWork& work, const BatchOptions& options) {
   }
   progress.finish();
   stats.wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  if (!first_io_error.empty()) throw std::runtime_error(first_io_error);
+  if (!first_io_error.empty())
+    throw std::runtime_error("the run stopped at a failed write (" + std::to_string(stats.ran) + " of " +
+                             std::to_string(pending.size()) + " episodes recorded): " + first_io_error +
+                             "; fix the cause and finish the run with --resume");
   return stats;
 }
 

@@ -3,7 +3,9 @@
 // each finished record, whole, to a JSON-lines file as soon as it ends.
 // Resumable (jobs whose key is already in the file are skipped, none runs
 // twice), shardable (--shard K/N), and a job that throws becomes an error
-// record, so the run goes on.
+// record, so the run goes on; resume runs error records again. A failed
+// write stops the run at once (no record is appended after it; the file
+// ends in whole records) and run_batch throws; --resume then finishes it.
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -13,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harness/shard.hpp"
+#include "metrics/file_write.hpp"
 
 namespace rappids {
 
@@ -23,6 +26,7 @@ struct BatchOptions {
   ShardSpec shard;                  ///< which 1/N of the jobs to run
   bool progress = true;             ///< progress on stderr (bar on a terminal, lines otherwise)
   double progress_interval_s = 10;  ///< seconds between plain progress lines
+  WriteFunction write;              ///< how bytes reach out_file (::write if empty; tests inject faults)
 };
 
 /// What the runner needs to know about the work. Records must be JSON
@@ -35,11 +39,16 @@ struct BatchWork {
   std::function<nlohmann::json(std::size_t, const std::string& message)> error_record;
   /// Whether a record counts as a success (for the running success rate).
   std::function<bool(const nlohmann::json&)> success;
+  /// Whether a record is an error (kept out of the success rate, run again
+  /// on resume). Empty: records made by error_record are errors only while
+  /// this run lasts, resume keeps every record.
+  std::function<bool(const nlohmann::json&)> is_error;
 };
 
 struct BatchStats {
   std::size_t in_shard = 0;  ///< jobs of this shard
   std::size_t skipped = 0;   ///< already in the file (resume)
+  std::size_t retried = 0;   ///< error records of the file run again (resume)
   std::size_t ran = 0;       ///< run now
   std::size_t errors = 0;    ///< of those, error records
   double wall_s = 0;
@@ -48,7 +57,8 @@ struct BatchStats {
 /// Runs the shard's jobs not yet recorded. Without `resume`, a non-empty
 /// out_file is an error (nothing is overwritten). With it, records in the
 /// file whose key is not a job of this run are an error too (the file
-/// belongs to another suite).
+/// belongs to another suite). Error records (work.is_error) are removed
+/// from the file and their jobs run again.
 BatchStats run_batch(const BatchWork& work, const BatchOptions& options);
 
 }  // namespace rappids

@@ -14,6 +14,9 @@ void require(bool ok, const char* field, double value) {
 }  // namespace
 
 void EpisodeSettings::validate() const {
+  if (std::isfinite(time_limit_s) && time_limit_s > kMaxTimeLimitS)
+    throw std::invalid_argument("EpisodeSettings.time_limit_s is invalid: " + std::to_string(time_limit_s) +
+                                " s asked, the limit is 3600 s");
   require(std::isfinite(time_limit_s) && time_limit_s > 0, "time_limit_s", time_limit_s);
   require(std::isfinite(control_rate_hz) && control_rate_hz > 0 && control_rate_hz <= 1000, "control_rate_hz",
           control_rate_hz);
@@ -31,6 +34,10 @@ void EpisodeSettings::validate() const {
 }
 
 void EpisodeConfig::validate() const {
+  if (planner.budget.max_candidates > kMaxCandidates)
+    throw std::invalid_argument("PlannerBudget.max_candidates is invalid: " +
+                                std::to_string(planner.budget.max_candidates) + " candidates per frame asked, the limit is " +
+                                std::to_string(kMaxCandidates));
   planner.validate();
   vehicle.validate();
   yaw.validate();

@@ -15,7 +15,10 @@ namespace rappids {
 /// the ground at the forest edge), goal 30 m ahead, planning radius 0.6 m in
 /// the planner config, physical radius 0.3 m here.
 struct EpisodeSettings {
-  double time_limit_s = 40.0;          ///< simulated time before `timeout` [s]
+  /// Longest simulated episode accepted (a guard against typos such as 1e7:
+  /// an episode keeps one record per frame) [s].
+  static constexpr double kMaxTimeLimitS = 3600.0;
+  double time_limit_s = 40.0;          ///< simulated time before `timeout` [s], in (0, kMaxTimeLimitS]
   double camera_rate_hz = 30.0;        ///< depth frames per second (<= control rate) [Hz]
   double camera_latency_s = 0.0;       ///< image age when the planner gets it [s], >= 0
   double control_rate_hz = 100.0;      ///< control (and planning) rate, the paper's 100 Hz [Hz]
@@ -30,11 +33,15 @@ struct EpisodeSettings {
 };
 
 struct EpisodeConfig {
+  /// Most candidates per frame accepted (PlannerBudget.max_candidates; the
+  /// paper samples 1000): a guard against typos such as 2e9.
+  static constexpr int kMaxCandidates = 1'000'000;
   PlannerConfig planner;
   VehicleConfig vehicle;
   YawPolicyConfig yaw;
   DepthCameraSpec camera;
   EpisodeSettings settings;
+  /// Every part's validate(), and the caps above; std::invalid_argument.
   void validate() const;
 };
 

@@ -13,24 +13,13 @@ namespace rappids {
 namespace {
 
 std::runtime_error io_error(const std::string& what, const std::filesystem::path& path) {
-  return std::runtime_error(what + " '" + path.string() + "': " + std::strerror(errno));
-}
-
-void write_all(int fd, const std::string& data, const std::filesystem::path& path) {
-  std::size_t done = 0;
-  while (done < data.size()) {
-    const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw io_error("cannot write", path);
-    }
-    done += static_cast<std::size_t>(n);
-  }
+  return file_error(what, path);
 }
 
 }  // namespace
 
-JsonlAppender::JsonlAppender(const std::filesystem::path& path) : path_(path) {
+JsonlAppender::JsonlAppender(const std::filesystem::path& path, WriteFunction write)
+    : path_(path), write_(std::move(write)) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw io_error("cannot open for appending", path);
 }
@@ -39,7 +28,8 @@ JsonlAppender::~JsonlAppender() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-JsonlAppender::JsonlAppender(JsonlAppender&& other) noexcept : fd_(other.fd_), path_(std::move(other.path_)) {
+JsonlAppender::JsonlAppender(JsonlAppender&& other) noexcept
+    : fd_(other.fd_), path_(std::move(other.path_)), write_(std::move(other.write_)) {
   other.fd_ = -1;
 }
 
@@ -48,6 +38,7 @@ JsonlAppender& JsonlAppender::operator=(JsonlAppender&& other) noexcept {
     if (fd_ >= 0) ::close(fd_);
     fd_ = other.fd_;
     path_ = std::move(other.path_);
+    write_ = std::move(other.write_);
     other.fd_ = -1;
   }
   return *this;
@@ -56,8 +47,17 @@ JsonlAppender& JsonlAppender::operator=(JsonlAppender&& other) noexcept {
 void JsonlAppender::append(const nlohmann::json& record) {
   std::string line = record.dump();
   line.push_back('\n');
-  write_all(fd_, line, path_);
-  if (::fdatasync(fd_) != 0) throw io_error("cannot sync", path_);
+  const off_t before = ::lseek(fd_, 0, SEEK_END);
+  if (before < 0) throw io_error("cannot seek to the end of", path_);
+  try {
+    write_all(fd_, line, path_, write_);
+    if (::fdatasync(fd_) != 0) throw io_error("cannot sync", path_);
+  } catch (...) {
+    const int saved = errno;
+    if (::ftruncate(fd_, before) == 0) (void)::fdatasync(fd_);  // else: a torn line resume cuts off
+    errno = saved;
+    throw;
+  }
 }
 
 std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool repair) {
@@ -91,16 +91,14 @@ std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool r
   return records;
 }
 
-void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw io_error("cannot write", tmp);
-    for (const auto& r : records) out << r.dump() << '\n';
-    out.flush();
-    if (!out) throw io_error("cannot write", tmp);
+void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,
+                        const WriteFunction& write) {
+  std::string text;
+  for (const auto& r : records) {
+    text += r.dump();
+    text.push_back('\n');
   }
-  std::filesystem::rename(tmp, path);
+  write_file_atomic(path, text, write);
 }
 
 }  // namespace rappids

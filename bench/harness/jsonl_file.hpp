@@ -1,20 +1,26 @@
 #pragma once
 // The JSON-lines file a run appends its episode records to. Each record is
-// written whole with one write(2) on an O_APPEND descriptor and synced, so a
-// crash or kill loses at most the records not yet written; a torn last line
-// (the process died inside write) is detected and cut off on resume.
+// written whole on an O_APPEND descriptor and synced, so a crash or kill
+// loses at most the records not yet written; a torn last line (the process
+// died inside write) is detected and cut off on resume. A failed append
+// (disk full, I/O error) cuts the file back to its last whole record before
+// it throws, so the file always ends in a whole record or, if even that cut
+// fails, in a torn line that resume cuts off.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "metrics/file_write.hpp"
+
 namespace rappids {
 
 /// Append-only writer (move-only; closes on destruction).
 class JsonlAppender {
  public:
-  explicit JsonlAppender(const std::filesystem::path& path);
+  /// Every write goes through `write` (::write if empty; tests inject faults).
+  explicit JsonlAppender(const std::filesystem::path& path, WriteFunction write = {});
   ~JsonlAppender();
   JsonlAppender(JsonlAppender&& other) noexcept;
   JsonlAppender& operator=(JsonlAppender&& other) noexcept;
@@ -22,12 +28,14 @@ class JsonlAppender {
   JsonlAppender& operator=(const JsonlAppender&) = delete;
 
   /// Appends one record as one line and syncs it to disk. Not thread-safe:
-  /// callers serialise.
+  /// callers serialise. On failure the file is cut back to its length before
+  /// the call and std::runtime_error names the file and the cause.
   void append(const nlohmann::json& record);
 
  private:
   int fd_ = -1;
   std::filesystem::path path_;
+  WriteFunction write_;
 };
 
 /// Reads every complete record of a JSON-lines file. A last line without
@@ -36,7 +44,8 @@ class JsonlAppender {
 /// an error naming the file and line number. A missing file reads as empty.
 std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool repair = false);
 
-/// Writes records to `path` atomically (a temporary file, then rename).
-void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records);
+/// Writes records to `path` atomically (metrics/file_write.hpp).
+void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,
+                        const WriteFunction& write = {});
 
 }  // namespace rappids

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "metrics/file_write.hpp"
 #include "rappids_build_info.hpp"
 
 namespace rappids {
@@ -50,16 +51,6 @@ nlohmann::json provenance(const std::string& command) {
           {"command", command}};
 }
 
-void write_text_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot open '" + path + "' for writing");
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("error writing '" + path + "'");
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_text_file_atomic(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
 }  // namespace rappids

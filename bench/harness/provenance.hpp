@@ -17,9 +17,10 @@ std::string host_name();
 /// The CPU model name from /proc/cpuinfo, or "unknown".
 std::string cpu_model();
 
-/// Writes `text` to `path` via a temporary file and a rename, so an
-/// existing file is never left half-written. Throws std::runtime_error
-/// naming the path.
+/// Writes `text` to `path` atomically (metrics/file_write.hpp: an unnamed
+/// file, then a rename), so an existing file is never left half-written and
+/// a kill leaves no temporary file. Throws std::runtime_error naming the path
+/// and the cause.
 void write_text_file_atomic(const std::string& path, const std::string& text);
 
 }  // namespace rappids

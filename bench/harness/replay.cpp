@@ -170,6 +170,9 @@ std::map<std::string, nlohmann::json> read_run_records(const fs::path& run_dir, 
   std::map<std::string, nlohmann::json> out;
   for_each_line(path, gzip, [&](std::string_view line, std::size_t line_no) {
     const std::string key(line_key(line));
+    if (key.empty() && line.find_first_not_of(" \t\r") != std::string_view::npos)
+      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
+                               ": not an episode record (no \"key\"; is this a rappids-bench run directory?)");
     if (!keys.count(key) || out.count(key)) return;  // the first record of a key counts
     nlohmann::json r;
     try {

@@ -58,7 +58,8 @@ std::optional<JsonDifference> suite_difference(const nlohmann::json& recorded_su
 /// parses only the lines of those keys (a paper-size run holds gigabytes of
 /// frames); the first record of a key counts; an unterminated last line (a
 /// torn write) is ignored. Throws std::runtime_error naming the file if
-/// neither exists, it cannot be read, or a wanted line is malformed.
+/// neither exists, it cannot be read, a wanted line is malformed, or a
+/// non-blank line holds no "key" (not a run's records).
 std::map<std::string, nlohmann::json> read_run_records(const std::filesystem::path& run_dir,
                                                        const std::set<std::string>& keys);
 

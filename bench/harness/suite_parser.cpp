@@ -145,7 +145,9 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
                             "physical_radius_m", "stop_planning_radius_m", "goal_tolerance_m", "goal_speed_mps",
                             "min_tail_time_s", "bounds_margin_m", "record_frames", "camera", "battery"});
   EpisodeSettings& s = c.settings;
-  read_number(m, "time_limit_s", s.time_limit_s, positive, "must be finite and > 0 [s]");
+  read_number(
+      m, "time_limit_s", s.time_limit_s, [](double x) { return positive(x) && x <= EpisodeSettings::kMaxTimeLimitS; },
+      "must be in (0, 3600] [s]");
   if (const Opt v = m.get("goal_distance")) goal = GoalDistance{number(*v, positive, "must be finite and > 0 [m]"), *v};
   const Opt camera_rate = read_number(m, "camera_rate_hz", s.camera_rate_hz, positive, "must be finite and > 0 [Hz]");
   const Opt control_rate = read_number(
@@ -175,7 +177,7 @@ void parse_planner(const YamlValue& section, PlannerConfig& p) {
                             "min_section_time"});
   const Opt candidates = m.get("candidates");
   if (candidates) {
-    const std::int64_t n = integer(*candidates, -1, 100'000'000);
+    const std::int64_t n = integer(*candidates, -1, EpisodeConfig::kMaxCandidates);
     if (n == 0) candidates->fail("must be >= 1 (or -1: no candidate limit, with max_time_s)");
     p.budget.max_candidates = static_cast<int>(n);
   }

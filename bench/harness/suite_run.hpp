@@ -33,11 +33,17 @@ struct RunOptions {
   ShardSpec shard;
   bool progress = true;
   std::string command_line;       ///< for provenance
+  /// Resume a run started by a different build (commit, compiler, flags or
+  /// build type); refused otherwise, since its episodes may behave differently.
+  bool allow_different_build = false;
 };
 
 /// Runs the shard's episodes of `suite` (resuming if asked), then writes the
-/// reports. Throws before running anything if the directory belongs to a
-/// different suite or shard.
+/// reports. Holds the directory's lock (run_lock.hpp) throughout. Throws
+/// before running anything if another process holds the lock, if the
+/// directory belongs to a different suite or shard or (unless
+/// allow_different_build) was started by a different build, or if it holds
+/// records without a run.json. Error episodes of the directory are run again.
 BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const RunOptions& options);
 
 /// Rebuilds frames.csv.gz, summary.*, tables.* of a run directory from its
@@ -49,12 +55,20 @@ void write_run_reports(const std::filesystem::path& dir);
 /// rappids-bench run.
 nlohmann::json read_run_json(const std::filesystem::path& dir);
 
-/// Merges shard directories of one suite into `out_dir`: the union of their
-/// records, sorted by key, with reports; identical to an unsharded run's
-/// records (up to timings). Throws if the shards ran different suites,
-/// overlap with different records, or leave episodes missing.
-void merge_runs(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& shard_dirs,
+/// Merges shard directories of one suite into `out_dir`, which must not exist
+/// or be empty: the union of their records, sorted by key, with reports;
+/// identical to an unsharded run's records (up to timings). Everything is
+/// checked before anything is written: throws (naming the file) if the
+/// shards ran different suites, a record is not a valid episode record of
+/// its shard, overlaps with a different record, or an episode of the suite
+/// is missing (by key, not by count). Returns the number of error episodes
+/// merged (not results: resume their shard to run them again).
+std::size_t merge_runs(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& shard_dirs,
                 const std::string& command_line);
+
+/// The episode keys of a resolved suite (run.json "suite", Suite::to_json())
+/// in the suite's order: the keys of Suite::episodes().
+std::vector<std::string> suite_episode_keys(const nlohmann::json& suite);
 
 /// An episode record without its measured timings.
 nlohmann::json deterministic_view(nlohmann::json record);

@@ -1,12 +1,15 @@
 #include "bench/harness/yaml_reader.hpp"
 
+#include <yaml-cpp/eventhandler.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
-#include <regex>
+#include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <stdexcept>
 
 namespace rappids {
@@ -19,14 +22,50 @@ bool is_plain(const YAML::Node& n) { return n.Tag() == "?" || n.Tag().empty(); }
 bool is_bool_text(const std::string& s) {
   return s == "true" || s == "True" || s == "TRUE" || s == "false" || s == "False" || s == "FALSE";
 }
-bool is_integer_text(const std::string& s) {
-  static const std::regex kInteger("[-+]?[0-9]+|0x[0-9a-fA-F]+|0o[0-7]+");
-  return std::regex_match(s, kInteger);
+// Hand-written matchers (std::regex recurses per character and overflows
+// the stack on a scalar of some ten thousand digits).
+bool all_of(std::string_view s, bool (*digit)(char)) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), digit);
 }
-bool is_float_text(const std::string& s) {
-  static const std::regex kFloat(
-      "[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?|[-+]?\\.(inf|Inf|INF)|\\.(nan|NaN|NAN)");
-  return std::regex_match(s, kFloat);
+bool is_dec(char c) { return c >= '0' && c <= '9'; }
+bool is_hex(char c) { return is_dec(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
+bool is_oct(char c) { return c >= '0' && c <= '7'; }
+std::string_view without_sign(std::string_view s) {
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
+  return s;
+}
+
+/// [-+]?[0-9]+ | 0x[0-9a-fA-F]+ | 0o[0-7]+
+bool is_integer_text(std::string_view s) {
+  if (s.substr(0, 2) == "0x") return all_of(s.substr(2), is_hex);
+  if (s.substr(0, 2) == "0o") return all_of(s.substr(2), is_oct);
+  return all_of(without_sign(s), is_dec);
+}
+
+/// [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)? | [-+]?\.(inf|Inf|INF) | \.(nan|NaN|NAN)
+bool is_float_text(std::string_view s) {
+  if (s == ".nan" || s == ".NaN" || s == ".NAN") return true;
+  s = without_sign(s);
+  if (s == ".inf" || s == ".Inf" || s == ".INF") return true;
+  std::size_t i = 0;
+  const auto digits = [&] {
+    const std::size_t from = i;
+    while (i < s.size() && is_dec(s[i])) ++i;
+    return i - from;
+  };
+  const std::size_t whole = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    if (digits() == 0 && whole == 0) return false;  // "." alone
+  } else if (whole == 0) {
+    return false;
+  }
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '-' || s[i] == '+')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
 }
 
 std::string one_line(std::string s) {
@@ -36,6 +75,78 @@ std::string one_line(std::string s) {
   if (s.size() > kMax) s = s.substr(0, kMax - 3) + "...";
   return s;
 }
+
+/// Counts the values a document holds once its aliases are expanded, from
+/// the parser's events (so before anything is expanded), and stops the
+/// parse (a SuiteError) as soon as the count exceeds kMaxYamlValues or an
+/// alias refers to a value that contains it.
+class ExpansionGuard : public YAML::EventHandler {
+ public:
+  explicit ExpansionGuard(std::string file) : file_(std::move(file)) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, const std::string&) override {
+    leaf(mark, anchor);
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    const auto it = size_of_.find(anchor);
+    if (it == size_of_.end())
+      fail(mark, "an alias refers to a value that contains it (a recursive alias cannot be expanded)");
+    add(mark, it->second);
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open_.push_back({mark, anchor, 1});
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open_.push_back({mark, anchor, 1});
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Open {
+    YAML::Mark mark;
+    YAML::anchor_t anchor;
+    std::uint64_t size;  // this collection and everything in it, expanded
+  };
+
+  void leaf(const YAML::Mark& mark, YAML::anchor_t anchor) {
+    if (anchor != YAML::NullAnchor) size_of_[anchor] = 1;
+    add(mark, 1);
+  }
+  void close() {
+    const Open done = open_.back();
+    open_.pop_back();
+    if (done.anchor != YAML::NullAnchor) size_of_[done.anchor] = done.size;
+    if (!open_.empty()) {
+      add(done.mark, done.size);
+    } else {
+      total_ = done.size;  // the root
+    }
+  }
+  void add(const YAML::Mark& mark, std::uint64_t size) {
+    if (open_.empty()) return;
+    std::uint64_t& into = open_.back().size;
+    // The sum of the open collections' sizes bounds the expanded document.
+    into = size > kMaxYamlValues ? kMaxYamlValues + 1 : into + size;
+    std::uint64_t sum = 0;
+    for (const Open& o : open_) sum += o.size;
+    if (into > kMaxYamlValues || sum > kMaxYamlValues)
+      fail(mark, "the document expands to more than " + std::to_string(kMaxYamlValues) +
+                     " values through its aliases (*name); a suite needs far fewer");
+  }
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& problem) const {
+    throw SuiteError(file_, mark.is_null() ? 0 : mark.line + 1, mark.is_null() ? 0 : mark.column + 1, "", "", problem);
+  }
+
+  std::string file_;
+  std::vector<Open> open_;
+  std::map<YAML::anchor_t, std::uint64_t> size_of_;
+  std::uint64_t total_ = 0;
+};
 
 }  // namespace
 
@@ -241,6 +352,13 @@ std::vector<std::string> YamlMap::keys() const {
 YamlValue parse_yaml_document(const std::string& text, const std::string& file) {
   std::vector<YAML::Node> docs;
   try {
+    {  // refuse alias bombs before anything is expanded
+      std::istringstream in(text);
+      YAML::Parser parser(in);
+      ExpansionGuard guard(file);
+      while (parser.HandleNextDocument(guard)) {
+      }
+    }
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     const int line = e.mark.is_null() ? 0 : e.mark.line + 1;

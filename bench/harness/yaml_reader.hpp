@@ -107,9 +107,17 @@ class YamlMap {
   std::vector<std::string> known_;  // empty: any key
 };
 
-/// Parses exactly one YAML document. Malformed YAML, an empty file or more
-/// than one document are SuiteErrors naming `file` and the line and quoting
-/// the offending line.
+/// The most values (scalars, lists, mappings) a document may hold once its
+/// aliases are expanded: a guard against alias bombs (a few hundred bytes of
+/// nested anchors that expand to billions of values). Shipped suites hold a
+/// few hundred.
+inline constexpr std::uint64_t kMaxYamlValues = 100'000;
+
+/// Parses exactly one YAML document. Malformed YAML, an empty file, more
+/// than one document, a document expanding beyond kMaxYamlValues values or
+/// holding a recursive alias are SuiteErrors naming `file` and the line (and
+/// quoting the offending line where the YAML is malformed); the expansion is
+/// checked on the parser's events, before anything is expanded.
 YamlValue parse_yaml_document(const std::string& text, const std::string& file);
 
 }  // namespace rappids

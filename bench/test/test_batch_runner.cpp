@@ -4,7 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <cerrno>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -162,6 +168,141 @@ TEST(BatchRunner, AThrowingJobIsRecordedAsErrorAndTheRunGoesOn) {
     }
   }
   EXPECT_EQ(errors, 1);
+}
+
+/// A writer whose `fail_at`-th call (1-based) fails once, as a full disk
+/// that is freed again would: with `short_first`, that call writes half of
+/// its bytes and the next call fails with ENOSPC instead.
+struct TransientFault {
+  int fail_at = 0;
+  bool short_first = false;
+  std::shared_ptr<std::atomic<int>> calls = std::make_shared<std::atomic<int>>(0);
+  ssize_t operator()(int fd, const void* data, std::size_t size) const {
+    const int call = ++*calls;
+    if (short_first && call == fail_at && size > 1) return ::write(fd, data, size / 2);
+    if (call == (short_first ? fail_at + 1 : fail_at)) {
+      errno = ENOSPC;
+      return -1;
+    }
+    return ::write(fd, data, size);
+  }
+};
+
+/// True if the file is empty or every line is a whole JSON record.
+bool ends_in_whole_records(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), {}};
+  if (text.empty()) return true;
+  if (text.back() != '\n') return false;
+  try {
+    read_jsonl(p);
+  } catch (const std::exception&) {
+    return false;
+  }
+  return true;
+}
+
+// Issue 11 defect 1: a failed append used to leave a partial record glued
+// to the next one, and the run went on; resume then failed for good.
+TEST(BatchRunner, AFailedWriteStopsTheRunAndResumeGivesTheUninterruptedRecords) {
+  constexpr std::size_t kJobs = 12;
+  const auto reference = temp_file("fault_ref.jsonl");
+  BatchOptions o;
+  o.progress = false;
+  o.out_file = reference;
+  run_batch(make_work(kJobs, nullptr), o);
+  const auto expected = sorted_lines(reference);
+  ASSERT_EQ(expected.size(), kJobs);
+  for (const int threads : {1, 2}) {
+    for (const bool short_first : {false, true}) {
+      for (int k = 1; k <= static_cast<int>(kJobs); ++k) {
+        SCOPED_TRACE("threads " + std::to_string(threads) + ", write " + std::to_string(k) +
+                     (short_first ? " short" : " fails"));
+        const auto p = temp_file("fault.jsonl");
+        std::atomic<int> calls{0};
+        TransientFault fault{k, short_first};
+        BatchOptions f = o;
+        f.out_file = p;
+        f.threads = threads;
+        f.write = fault;
+        EXPECT_THROW(run_batch(make_work(kJobs, &calls), f), std::runtime_error);
+        EXPECT_TRUE(ends_in_whole_records(p));
+        EXPECT_EQ(read_jsonl(p).size(), static_cast<std::size_t>(k - 1));
+        // Stopped at the failed write: with one thread the k-th job was the last to run.
+        if (threads == 1) EXPECT_EQ(calls.load(), k);
+        else EXPECT_LE(calls.load(), k + threads);
+        BatchOptions r = o;
+        r.out_file = p;
+        r.threads = threads;
+        r.resume = true;
+        const BatchStats s = run_batch(make_work(kJobs, nullptr), r);
+        EXPECT_EQ(s.skipped, static_cast<std::size_t>(k - 1));
+        EXPECT_EQ(sorted_lines(p), expected);
+      }
+    }
+  }
+}
+
+// The atomic writers (run.json, the sorted records, reports) leave the old
+// file intact and no temporary file when a write fails.
+TEST(BatchRunner, AFailedAtomicWriteKeepsTheOldFileAndLeavesNoTemporary) {
+  const auto p = temp_file("atomic.jsonl");
+  write_jsonl_atomic(p, {nlohmann::json{{"key", "old"}}});
+  EXPECT_THROW(write_jsonl_atomic(p, {nlohmann::json{{"key", "new"}}}, TransientFault{1, true}), std::runtime_error);
+  ASSERT_EQ(read_jsonl(p).size(), 1u);
+  EXPECT_EQ(read_jsonl(p)[0].at("key"), "old");
+  for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
+    EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+// Issue 11 defect 10: a process killed while writing a file atomically left
+// its *.tmp file behind until the next run. The child dies (SIGKILL, as a
+// kill -9 would) in the middle of writing.
+TEST(BatchRunner, AKillInsideAnAtomicWriteLeavesNoTemporaryFile) {
+  const auto dir = temp_file("killdir");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const WriteFunction die_midway = [](int fd, const void* data, std::size_t size) -> ssize_t {
+      (void)!::write(fd, data, size / 2);
+      ::kill(::getpid(), SIGKILL);
+      return -1;
+    };
+    try {
+      write_jsonl_atomic(dir / "episodes.jsonl", {nlohmann::json{{"key", std::string(10000, 'x')}}}, die_midway);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_TRUE(std::filesystem::is_empty(dir)) << "a temporary file was left behind";
+}
+
+// Issue 11 defect 5: error records are retried on resume (once, not
+// duplicated) and replaced by the job's real record.
+TEST(BatchRunner, ResumeRunsErrorRecordsAgain) {
+  const auto p = temp_file("retry.jsonl"), reference = temp_file("retry_ref.jsonl");
+  BatchOptions o;
+  o.progress = false;
+  o.out_file = reference;
+  run_batch(make_work(10, nullptr), o);
+  o.out_file = p;
+  BatchWork failing = make_work(10, nullptr, 4);
+  failing.is_error = [](const nlohmann::json& r) { return r.at("end") == "error"; };
+  EXPECT_EQ(run_batch(failing, o).errors, 1u);
+  o.resume = true;
+  std::atomic<int> calls{0};
+  BatchWork fixed = make_work(10, &calls);
+  fixed.is_error = failing.is_error;
+  const BatchStats s = run_batch(fixed, o);
+  EXPECT_EQ(s.retried, 1u);
+  EXPECT_EQ(s.ran, 1u);
+  EXPECT_EQ(calls.load(), 1);
+  EXPECT_EQ(sorted_lines(p), sorted_lines(reference));
 }
 
 TEST(BatchRunner, RejectsDuplicateKeys) {

@@ -83,6 +83,11 @@ TEST_F(CliRender, BadArgumentsFailWithAMessage) {
   };
   const fs::path bad_csv = dir_ / "bad.csv";
   { std::ofstream(bad_csv) << "x,y,z,yaw_rad\n1,0,1,0\n2,0,abc,0\n"; }
+  // Issue 11: a first data line that fails to parse was taken for a header
+  // (defect 10); a coordinate of 1e20 tripped an Embree assertion (defect 9).
+  const fs::path bad_first = dir_ / "bad_first.csv", huge = dir_ / "huge.csv";
+  { std::ofstream(bad_first) << "1,0,1x,0\n2,0,1,0\n"; }
+  { std::ofstream(huge) << "1e20,0,1,0\n"; }
   for (const Case& c : std::vector<Case>{{"--noise loud", "--noise"},
                                          {"--threads 0", "--threads"},
                                          {"--line 0", "--line"},
@@ -91,9 +96,13 @@ TEST_F(CliRender, BadArgumentsFailWithAMessage) {
                                          {"--poses '" + (dir_ / "missing.csv").string() + "'", "missing.csv"},
                                          {"--poses '" + bad_csv.string() + "'", "line 3"},
                                          {"--line 2 --poses '" + bad_csv.string() + "'", "xcludes"},
+                                         {"--poses '" + bad_first.string() + "'", "line 1"},
+                                         {"--poses '" + huge.string() + "'", "out of range"},
+                                         {"--line 1000000", "--line"},
                                          {"--no-such-option", "no-such-option"}}) {
     const RunResult r = run(c.args + " --out '" + out.string() + "'");
     EXPECT_NE(r.exit_code, 0) << c.args;
+    EXPECT_LT(r.exit_code, 128) << c.args << ": a crash, not an error";
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.args << ": " << r.err;
     EXPECT_FALSE(fs::exists(out / "render.json")) << c.args << ": nothing is written on bad input";
   }

@@ -11,6 +11,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
 #include <yaml-cpp/yaml.h>
 
 #include "bench/harness/config_json.hpp"
@@ -524,6 +527,76 @@ TEST(BadSuiteInline, MissingAndEmptySections) {
                         "planner: {candidates: -1}\n")
                 .key_path(),
             "planner.candidates");
+}
+
+// Issue 11 defect 8: nine levels of anchors (some 560 bytes) expand to 9^9
+// values; the reader ran for minutes growing at 57 MB/s before refusing.
+// Now refused from the parser's events, before anything is expanded.
+TEST(BadSuiteInline, AliasBombIsRefusedBeforeExpansion) {
+  std::string bomb = "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\n";
+  bomb += "x0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
+  for (int level = 1; level <= 9; ++level) {
+    const std::string prev = "*a" + std::to_string(level - 1);
+    bomb += "x" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
+    for (int k = 0; k < 9; ++k) bomb += (k ? ", " : "") + prev;
+    bomb += "]\n";
+  }
+  ASSERT_LT(bomb.size(), 1000u);
+  const auto start = std::chrono::steady_clock::now();
+  const SuiteError e = parse_error(bomb, "bomb.yaml");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_NE(std::string(e.what()).find("aliases"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("bomb.yaml"), std::string::npos) << e.what();
+  EXPECT_GT(e.line(), 3);
+  EXPECT_LT(seconds, 1.0);
+  // A few aliases that expand to little are fine (and then rejected only
+  // for the unknown key they sit under).
+  const SuiteError small = parse_error(
+      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 20}}, {name: b, seeds: 1, spec: *s}]\n"
+      "variants: [paper]\nextra: *s\n");
+  EXPECT_EQ(small.key_path(), "extra");
+  EXPECT_NO_THROW(parse_suite(
+      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 20}}, {name: b, seeds: 1, spec: *s}]\n"
+      "variants: [paper]\n",
+      "ok.yaml"));
+}
+
+// Issue 11 defect 9: a 50 000-digit scalar overflowed the stack inside
+// std::regex (SIGSEGV). Now an ordinary, located error.
+TEST(BadSuiteInline, HugeScalarsAreErrorsNotCrashes) {
+  const std::string digits(50000, '7');
+  EXPECT_EQ(parse_error("suite: t\nscene_sets: [{name: a, seeds: " + digits + "}]\nvariants: [paper]\n").key_path(),
+            "scene_sets[0].seeds");
+  EXPECT_EQ(parse_error("suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nepisode: {time_limit_s: " +
+                        digits + "." + digits + "}\n")
+                .key_path(),
+            "episode.time_limit_s");
+  EXPECT_EQ(parse_error("suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nx: " + digits + "\n")
+                .key_path(),
+            "x");
+}
+
+// Issue 11 defect 7: an hour-long time limit, a 16384^2 camera and 1e8
+// candidates passed validation and exhausted memory or time.
+TEST(BadSuiteInline, CostlyEpisodesAreRefused) {
+  const std::string head = "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\n";
+  EXPECT_EQ(parse_error(head + "episode: {time_limit_s: 1e7}\n").key_path(), "episode.time_limit_s");
+  EXPECT_EQ(parse_error(head + "planner: {candidates: 100000000}\n").key_path(), "planner.candidates");
+  const SuiteError camera =
+      parse_error(head + "episode: {camera: {width: 16384, height: 16384, cx: 8192, cy: 8192}}\n");
+  EXPECT_NE(std::string(camera.what()).find("more than the limit"), std::string::npos) << camera.what();
+  EXPECT_NO_THROW(parse_suite(head + "episode: {time_limit_s: 3600}\nplanner: {candidates: 1000000}\n", "ok"));
+}
+
+// The hand-written scalar typing agrees with the YAML 1.2 core schema.
+TEST(ParseSuite, CoreSchemaNumberForms) {
+  auto kind_of = [](const std::string& scalar) { return parse_yaml_document("v: " + scalar, "t").to_json()["v"]; };
+  for (const char* i : {"0", "-3", "+4", "0x1F", "0o17"}) EXPECT_TRUE(kind_of(i).is_number_integer()) << i;
+  for (const char* f : {"1.5", "-2e-3", ".5", "1.", "3E+2", "+.inf", "-.inf", ".inf"})
+    EXPECT_TRUE(kind_of(f).is_number_float()) << f;
+  EXPECT_TRUE(std::isnan(kind_of(".nan").get<double>()));
+  for (const char* str : {".", "1e", "e5", "0x", "0o8", "1.2.3", "-.nan", "+", "1_000", "0b1", "1e5x"})
+    EXPECT_TRUE(kind_of(str).is_string()) << str;
 }
 
 }  // namespace

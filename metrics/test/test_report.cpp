@@ -109,6 +109,27 @@ TEST(Report, CsvHasProvenanceHeaderAndOneRowPerGroup) {
   EXPECT_EQ(lines[first_data + 1].rfind("dense_100%,base_line,12,", 0), 0u);
 }
 
+// Issue 11 defect 5: tables.md did not show error episodes at all, and
+// counted them as failures in the rates.
+TEST(Report, ErrorEpisodesAreShownAndKeptOutOfTheRates) {
+  std::vector<EpisodeRecord> eps;
+  for (std::uint64_t i = 0; i < 4; ++i) eps.push_back(make("v", "sparse", i, true));
+  EpisodeRecord err = make("v", "sparse", 4, false);
+  err.end = EpisodeEnd::kError;
+  err.end_message = "std::bad_alloc";
+  eps.push_back(err);
+  for (std::uint64_t i = 0; i < 2; ++i) eps.push_back(make("v", "dense", i, true));
+  const std::string md = tables_markdown(summarize(eps), provenance());
+  // sparse: n = 5 episodes, 1 error, 4 of 4 results reached -> 100 %.
+  EXPECT_NE(md.find("| errors (not in rates) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| v | 5 | 1 | 100.0 ["), std::string::npos) << md;
+  // dense has no error: no error column there.
+  EXPECT_NE(md.find("| v | 2 | 100.0 ["), std::string::npos) << md;
+  EXPECT_EQ(count(md, "errors (not in rates)"), 1u);
+  const std::string tex = tables_latex(summarize(eps), provenance());
+  EXPECT_NE(tex.find("errors (not in rates)"), std::string::npos);
+}
+
 TEST(Report, MarkdownOneTablePerSceneSet) {
   const Summary s = example();
   const std::string md = tables_markdown(s, provenance());

@@ -105,11 +105,16 @@ TEST(Summary, GroupsHaveHandComputedRates) {
   EXPECT_DOUBLE_EQ(a.collision_free.rate, 0.8);
   EXPECT_EQ(b.success.k, 5u);
   EXPECT_EQ(b.ends.error, 1u);
-  EXPECT_EQ(b.collision_free.k, 5u);  // the error counts as not collision-free
-  // Wilson 5 of 10: [0.2366, 0.7634].
-  EXPECT_NEAR(b.success.ci.lo, 0.2366, 1e-4);
-  EXPECT_NEAR(b.success.ci.hi, 0.7634, 1e-4);
-  EXPECT_NEAR(b.collision_free.ci.lo, 0.2366, 1e-4);
+  // The error episode is no result: out of every rate (issue 11 defect 5).
+  EXPECT_EQ(b.n, 10u);
+  EXPECT_EQ(b.success.n, 9u);
+  EXPECT_EQ(b.collision_free.k, 5u);
+  EXPECT_EQ(b.collision_free.n, 9u);
+  EXPECT_EQ(b.path_length_m.n, 9u);
+  // Wilson 5 of 9: [0.2667, 0.8112].
+  EXPECT_NEAR(b.success.ci.lo, 0.2667, 1e-4);
+  EXPECT_NEAR(b.success.ci.hi, 0.8112, 1e-4);
+  EXPECT_NEAR(b.collision_free.ci.lo, 0.2667, 1e-4);
   EXPECT_EQ(a2.ends.diverged, 1u);
   EXPECT_DOUBLE_EQ(a2.success.rate, 0.75);
   EXPECT_DOUBLE_EQ(a2.collision_free.rate, 1.0);  // diverged is not a collision
@@ -162,23 +167,24 @@ TEST(Summary, PairedComparisonHandCounts) {
   EXPECT_EQ(c.variant_a, "A");
   EXPECT_EQ(c.variant_b, "B");
   EXPECT_EQ(c.scene_set, "s1");
-  EXPECT_EQ(c.n_pairs, 10u);
-  EXPECT_EQ(c.unpaired_a, 0u);
+  // B's error episode 6 is no result: A's episode 6 stays unpaired.
+  EXPECT_EQ(c.n_pairs, 9u);
+  EXPECT_EQ(c.unpaired_a, 1u);
   EXPECT_EQ(c.unpaired_b, 0u);
-  // Success: A only at 4, 5, 6; B only at 7. p = 2 P[Bin(4, .5) <= 1] = 10/16.
-  EXPECT_EQ(c.success.b, 3u);
+  // Success: A only at 4, 5; B only at 7. p = 2 P[Bin(3, .5) <= 1] = 1.
+  EXPECT_EQ(c.success.b, 2u);
   EXPECT_EQ(c.success.c, 1u);
-  EXPECT_NEAR(c.success.p_value, 0.625, 1e-12);
-  // Collision-free: A only at 4, 5, 6, 9; B only at 7. p = 2 * 6/32.
-  EXPECT_EQ(c.collision_free.b, 4u);
+  EXPECT_NEAR(c.success.p_value, 1.0, 1e-12);
+  // Collision-free: A only at 4, 5, 9; B only at 7. p = 2 P[Bin(4, .5) <= 1] = 10/16.
+  EXPECT_EQ(c.collision_free.b, 3u);
   EXPECT_EQ(c.collision_free.c, 1u);
-  EXPECT_NEAR(c.collision_free.p_value, 0.375, 1e-12);
+  EXPECT_NEAR(c.collision_free.p_value, 0.625, 1e-12);
   // Both reached at 0..3, each A 2 s faster.
   EXPECT_EQ(c.time_to_goal_diff_s.n, 4u);
   EXPECT_DOUBLE_EQ(c.time_to_goal_diff_s.estimate, -2.0);
   EXPECT_DOUBLE_EQ(c.time_to_goal_diff_s.ci.lo, -2.0);
   EXPECT_DOUBLE_EQ(c.time_to_goal_diff_s.ci.hi, -2.0);
-  EXPECT_EQ(c.latency_p50_diff_s.n, 10u);
+  EXPECT_EQ(c.latency_p50_diff_s.n, 9u);
   EXPECT_NEAR(c.latency_p50_diff_s.estimate, 2e-3, 1e-15);
 }
 

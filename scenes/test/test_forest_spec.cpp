@@ -151,3 +151,59 @@ TEST(ForestSpecJson, ErrorsNameTheField) {
 
 }  // namespace
 }  // namespace rappids
+
+namespace rappids {
+namespace {
+
+std::string validation_error(const ForestSpec& s) {
+  try {
+    s.validate();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Issue 11 defect 7: specs that passed validation and then took gigabytes
+// (bad_alloc or the OOM killer). Each is refused from the spec, with what
+// was asked for and the limit.
+TEST(ForestSpec, SceneCostIsBoundedBeforeBuilding) {
+  ForestSpec branches;  // 1e7 branches: 4 GB, then bad_alloc
+  branches.length = 1000;
+  branches.width = 100;
+  branches.goal_distance = 30;
+  branches.density = 0.1;
+  branches.branch_count = {1000, 1000};
+  EXPECT_NEAR(branches.cost().shapes, 1e4 * 1001, 1e-6);
+  std::string e = validation_error(branches);
+  EXPECT_NE(e.find("ForestSpec.density is invalid"), std::string::npos) << e;
+  EXPECT_NE(e.find("1e+07 shapes"), std::string::npos) << e;
+  EXPECT_NE(e.find("the limit is 1e+06"), std::string::npos) << e;
+
+  ForestSpec trees;  // 1e6 trees alone took over 6 GB
+  trees.length = 10000;
+  trees.width = 1000;
+  trees.density = 0.1;
+  EXPECT_FALSE(validation_error(trees).empty());
+  trees.branch_count = {0, 0};
+  EXPECT_NE(validation_error(trees).find("shapes"), std::string::npos) << validation_error(trees);
+
+  ForestSpec ground;  // rough ground near the old 1e8-vertex cap took 4.7 GB
+  ground.rough_ground = true;
+  ground.length = 1000;
+  ground.width = 1000;
+  ground.density = 0.0;
+  ground.ground_cell = 0.1;
+  e = validation_error(ground);
+  EXPECT_NE(e.find("ForestSpec.ground_cell is invalid"), std::string::npos) << e;
+  EXPECT_NE(e.find("ground vertices"), std::string::npos) << e;
+
+  // The shipped presets cost little.
+  for (const auto& name : ForestSpec::preset_names()) {
+    const SceneCost c = ForestSpec::preset(name).cost();
+    EXPECT_LT(c.bytes, 0.01 * SceneCost::kMaxBytes) << name;
+  }
+}
+
+}  // namespace
+}  // namespace rappids

@@ -552,11 +552,11 @@ TEST(BadSuiteInline, AliasBombIsRefusedBeforeExpansion) {
   // A few aliases that expand to little are fine (and then rejected only
   // for the unknown key they sit under).
   const SuiteError small = parse_error(
-      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 20}}, {name: b, seeds: 1, spec: *s}]\n"
+      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 35}}, {name: b, seeds: 1, spec: *s}]\n"
       "variants: [paper]\nextra: *s\n");
   EXPECT_EQ(small.key_path(), "extra");
   EXPECT_NO_THROW(parse_suite(
-      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 20}}, {name: b, seeds: 1, spec: *s}]\n"
+      "suite: t\nscene_sets: [{name: a, seeds: 1, spec: &s {length: 35}}, {name: b, seeds: 1, spec: *s}]\n"
       "variants: [paper]\n",
       "ok.yaml"));
 }

@@ -99,7 +99,7 @@ void ForestSpec::validate() const {
   if (c.shapes > SceneCost::kMaxShapes)
     too_costly("density", density, "shapes", c.shapes, SceneCost::kMaxShapes,
                "expected trees x (1 + mean branch_count) + bushes = " + std::to_string(static_cast<long long>(c.trees)) +
-                   " x " + std::to_string(1.0 + 0.5 * (branch_count.min + branch_count.max)) + " + " +
+                   " x " + std::to_string(2 + branch_count.min + branch_count.max) + "/2 + " +
                    std::to_string(static_cast<long long>(c.bushes)));
   if (c.ground_vertices > SceneCost::kMaxGroundVertices)
     too_costly("ground_cell", ground_cell, "ground vertices", c.ground_vertices, SceneCost::kMaxGroundVertices,

@@ -196,8 +196,9 @@ TEST_F(RunIntegrity, MergeChecksEveryKeyAndRecordBeforeWriting) {
     const Captured r = run({"merge", out.string(), bad.string(), s2.string()}, "k3");
     EXPECT_NE(r.code, 0);
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
-    if (c.name != "missing record")
+    if (c.name != "missing record") {
       EXPECT_NE(r.err.find((bad / "episodes.jsonl").string()), std::string::npos) << "names the file: " << r.err;
+    }
     EXPECT_FALSE(fs::exists(out)) << "nothing is written";
   }
   // A run.json without its suite names the file too.

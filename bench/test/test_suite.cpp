@@ -536,9 +536,12 @@ TEST(BadSuiteInline, AliasBombIsRefusedBeforeExpansion) {
   std::string bomb = "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\n";
   bomb += "x0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
   for (int level = 1; level <= 9; ++level) {
-    const std::string prev = "*a" + std::to_string(level - 1);
-    bomb += "x" + std::to_string(level) + ": &a" + std::to_string(level) + " [";
-    for (int k = 0; k < 9; ++k) bomb += (k ? ", " : "") + prev;
+    const std::string prev = std::string("*a").append(std::to_string(level - 1));
+    bomb.append("x").append(std::to_string(level)).append(": &a").append(std::to_string(level)).append(" [");
+    for (int k = 0; k < 9; ++k) {
+      if (k > 0) bomb += ", ";
+      bomb += prev;
+    }
     bomb += "]\n";
   }
   ASSERT_LT(bomb.size(), 1000u);

@@ -228,12 +228,12 @@ TEST(Summary, PairingRulesAndBaseline) {
   ASSERT_EQ(s.comparisons.size(), 2u);
   EXPECT_EQ(s.comparisons[0].variant_a, "A");
   EXPECT_EQ(s.comparisons[0].variant_b, "B");
-  EXPECT_EQ(s.comparisons[0].unpaired_a, 1u);
-  EXPECT_EQ(s.comparisons[0].n_pairs, 10u);
+  EXPECT_EQ(s.comparisons[0].unpaired_a, 2u);  // episode 10, and 6 (B's error episode is no result)
+  EXPECT_EQ(s.comparisons[0].n_pairs, 9u);
   EXPECT_EQ(s.comparisons[1].variant_a, "C");
   EXPECT_EQ(s.comparisons[1].variant_b, "B");
   EXPECT_EQ(s.comparisons[1].n_pairs, 2u);
-  EXPECT_EQ(s.comparisons[1].unpaired_b, 8u);
+  EXPECT_EQ(s.comparisons[1].unpaired_b, 7u);  // B's 10 episodes less 2 paired, less its error
   EXPECT_EQ(s.comparisons[1].success.b, 0u);  // both reached at 0
   EXPECT_EQ(s.comparisons[1].success.c, 1u);  // B reached at 1, C collided
   // Without a baseline: all pairs (A,B), (A,C), (B,C).

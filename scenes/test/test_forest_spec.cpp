@@ -180,13 +180,12 @@ TEST(ForestSpec, SceneCostIsBoundedBeforeBuilding) {
   EXPECT_NE(e.find("1e+07 shapes"), std::string::npos) << e;
   EXPECT_NE(e.find("the limit is 1e+06"), std::string::npos) << e;
 
-  ForestSpec trees;  // 1e6 trees alone took over 6 GB
+  ForestSpec trees;  // 1e6 trees of the default 0..6 branches took over 6 GB
   trees.length = 10000;
   trees.width = 1000;
   trees.density = 0.1;
-  EXPECT_FALSE(validation_error(trees).empty());
-  trees.branch_count = {0, 0};
-  EXPECT_NE(validation_error(trees).find("shapes"), std::string::npos) << validation_error(trees);
+  e = validation_error(trees);
+  EXPECT_NE(e.find("4e+06 shapes"), std::string::npos) << e;
 
   ForestSpec ground;  // rough ground near the old 1e8-vertex cap took 4.7 GB
   ground.rough_ground = true;

@@ -5,33 +5,46 @@ add_subdirectory(sim)
 # The harness: episodes, suites, batch running (everything the CLI drives).
 file(GLOB harness_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/harness/*.cpp)
 add_library(rappids_harness ${harness_sources})
-target_include_directories(rappids_harness PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rappids_harness PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rappids_harness PUBLIC rappids_scenes rappids_planners rappids_metrics rappids_sim
-                      nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX rappids_build_info
-                      PRIVATE ZLIB::ZLIB)  # replay reads gzipped episode records
+                      nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX
+                      PRIVATE ZLIB::ZLIB  # replay reads gzipped episode records
+                              $<BUILD_INTERFACE:rappids_build_info>)  # provenance.cpp
+rappids_export_library(rappids_harness harness)
 
 # The rappids-bench executable: one cmd_<name>.cpp per subcommand.
-file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
-add_executable(rappids-bench ${cli_sources})
-target_include_directories(rappids-bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(rappids-bench PRIVATE rappids_harness
-                      rappids_build_info CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+if(RAPPIDS_BUILD_CLI)
+  file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+  add_executable(rappids-bench ${cli_sources})
+  target_include_directories(rappids-bench PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(rappids-bench PRIVATE rappids_harness
+                        rappids_build_info CLI11::CLI11 nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+endif()
 
 # Google Benchmark kernels: every micro/bm_*.cpp linked into one executable.
 file(GLOB micro_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/micro/bm_*.cpp)
-if(micro_sources)
+if(micro_sources AND RAPPIDS_BUILD_BENCHMARKS)
   add_executable(rappids_micro ${micro_sources})
   target_include_directories(rappids_micro PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(rappids_micro PRIVATE rappids_harness benchmark::benchmark OpenMP::OpenMP_CXX)
+  target_link_libraries(rappids_micro PRIVATE rappids_harness rappids_build_info benchmark::benchmark
+                        OpenMP::OpenMP_CXX)
+endif()
+
+if(NOT RAPPIDS_BUILD_TESTS)
+  return()
 endif()
 
 # Tests of the CLI and the harness (they may run the rappids-bench binary,
-# whose path they get from RAPPIDS_BINARY_DIR).
+# whose path they get from RAPPIDS_BINARY_DIR). The cases that run the binary
+# or whole suites are labelled "integration" (gtest suites named Cli*,
+# Replay*, SuiteRun* and cases ending in ThroughTheBinary); the rest "unit".
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
-                     LIBS rappids_harness)
+                     LIBS rappids_harness
+                     INTEGRATION "Cli*:Replay.*:ReplayFrames.*:*ThroughTheBinary:SuiteRun*")
 
 # The nightly regression comparator's own tests (Python standard library only).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)
+set_tests_properties(nightly_compare PROPERTIES LABELS unit)
 
 # CI's reproducibility check of the committed paper results: replay a spread
 # sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded
@@ -44,4 +57,5 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/results/paper/run.json)
   add_test(NAME paper_reproducible
            COMMAND rappids-bench replay ${PROJECT_SOURCE_DIR}/bench/suites/paper.yaml --sample 15
                    --compare ${PROJECT_SOURCE_DIR}/results/paper --out ${CMAKE_CURRENT_BINARY_DIR}/paper_replay)
+  set_tests_properties(paper_reproducible PROPERTIES LABELS reproducibility)
 endif()

@@ -183,7 +183,14 @@ double certified_inside_prefix(const SectionCurve& curve,
   }
   // Faces with the earliest possible exit first; a face whose bound is past
   // the exit found so far cannot change the result.
+  // n <= 4, so std::sort only insertion-sorts. GCC 12 -O3 nevertheless warns
+  // (-Warray-bounds) about `__first + 16` in libstdc++'s
+  // __final_insertion_sort, a branch taken only for ranges longer than 16
+  // elements: a false positive (it warns even for order + std::min(n, 4)).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Warray-bounds"
   std::sort(order, order + n, [&bound](int a, int b) { return bound[a] < bound[b]; });
+#pragma GCC diagnostic pop
   double result = 1.0;
   for (int i = 0; i < n; ++i) {
     const int k = order[i];

@@ -2,7 +2,8 @@
 # thrust adaptation). Knows nothing of forests or the planner.
 file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rappids_sim ${sim_sources})
-target_include_directories(rappids_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(rappids_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rappids_sim PUBLIC Eigen3::Eigen)
+rappids_export_library(rappids_sim sim)
 
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_sim)

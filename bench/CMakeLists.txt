@@ -36,7 +36,7 @@ endif()
 # Replay*, SuiteRun* and cases ending in ThroughTheBinary); the rest "unit".
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
                      LIBS rappids_harness
-                     INTEGRATION "Cli*:Replay.*:ReplayFrames.*:*ThroughTheBinary:SuiteRun*")
+                     INTEGRATION "Cli*:Replay.*:ReplayFrames.*:*ThroughTheBinary:SuiteRun*:RunIntegrity.*")
 
 # The nightly regression comparator's own tests, and paper_effects.py's (scipy).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)

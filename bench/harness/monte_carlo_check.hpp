@@ -25,6 +25,12 @@
 //              inside generate_forest(ForestSpec::preset(preset), seed):
 //              body 1 m above the ground, looking along +x, at a point with
 //              at least `min_clearance` of ground-truth clearance.
+//   forest-line  the frames of `rappids-bench render --line 6 --noise off`
+//              (issue 12's images): the medium family at densities 0.05, 0.1
+//              and 0.2 with scene seeds 1, 2, 3, six poses each evenly from
+//              start to goal, 1 m above the ground, yaw 0: 54 frames (scene
+//              i: density i / 18, seed 1 + (i / 6) % 3, pose i % 6; indices
+//              past 53 wrap). Independent of config.seed and config.forest.
 // Scene i of a source depends only on (seed, source, i); its initial state
 // and trajectories on (seed, source, i, test). Everything runs on the
 // calling thread.
@@ -46,10 +52,10 @@
 
 namespace rappids {
 
-enum class CheckSceneSource { kSynthetic, kForest };
-/// "synthetic" / "forest".
+enum class CheckSceneSource { kSynthetic, kForest, kForestLine };
+/// "synthetic" / "forest" / "forest-line".
 const char* to_string(CheckSceneSource s);
-/// Parses "synthetic" / "forest"; throws std::invalid_argument otherwise.
+/// Parses "synthetic" / "forest" / "forest-line"; throws std::invalid_argument otherwise.
 CheckSceneSource check_scene_source_from_string(const std::string& name);
 
 /// The original benchmark's synthetic obstacles (see the file comment).
@@ -185,6 +191,9 @@ struct MonteCarloCheckConfig {
 
   // conservativeness
   std::vector<int> max_pyramids{1, 2, 5, 10, 15, 25, -1};  ///< caps; -1 = unlimited
+  /// Per-frame pyramid time budgets [s], each one more row (no cap) after
+  /// the caps; results then depend on timing.
+  std::vector<double> pyramid_time_budgets_s{};
   int conservativeness_trajectories = 1000;  ///< trajectories per scene
   double brute_force_spacing = 0.01;         ///< [m] path spacing of the brute-force samples
 
@@ -249,6 +258,7 @@ struct ConservativenessTally {
 
 struct ConservativenessCapResult {
   int max_pyramids = -1;
+  double pyramid_time_budget_s = -1.0;  ///< -1: none
   long trajectories = 0;
   long called_free = 0;
   ConservativenessTally points;     ///< truly free = in FOV and clear of observed points
@@ -273,7 +283,9 @@ nlohmann::json to_json(const MonteCarloCheckConfig& c);
 
 /// Reference figures of the ORIGINAL RAPPIDS code on this machine type (one
 /// core, its synthetic images at 640x480) for "timing", "budget" or
-/// "conservativeness"; throws std::invalid_argument for another name.
+/// "conservativeness", and for "far" its verdicts on issue 12's forest-line
+/// images (settings A and B, caps unlimited and 8, and this checker's before
+/// the change); throws std::invalid_argument for another name.
 nlohmann::json check_reference(const std::string& test);
 
 }  // namespace rappids

@@ -118,6 +118,12 @@ void PyramidInflater::reset(const DepthImage& depth, const PinholeIntrinsics& K)
     my_[y] = p_.radius * sqy_[y] / p_.min_check_distance;
   }
   dirty_.resize(std::max(bw_, bh_) + 1);
+  line_min_.assign(std::max(w_, h_), INT_MAX);
+  // Each region is scanned away from the rectangle; the face positions a
+  // pixel needs are monotone in its distance from the rectangle and its
+  // depth when radius <= min_check_distance (the m-term's slope), which
+  // lets a line's later pixels that are no nearer be skipped.
+  dominance_ = p_.radius <= p_.min_check_distance;
   for (auto* st : {&st_tr_, &st_tl_, &st_br_, &st_bl_}) st->assign(h_ + 1, 0);
   for (auto* cand : {&cand_t_, &cand_b_, &cand_tr_, &cand_tl_, &cand_br_, &cand_bl_}) cand->reserve(h_ + 1);
   colmin_.resize(w_);
@@ -437,6 +443,8 @@ inline int nth(int lo, int hi, bool rev, int i) { return rev ? hi - 1 - i : lo +
 bool PyramidInflater::scan_region(int c0, int c1, int y0, int y1, const Order& o, int thr, double u,
                                   double v, Rect& f) {
   if (c0 >= c1 || y0 >= y1) return true;
+  if (o.col_major) std::fill(line_min_.begin() + y0, line_min_.begin() + y1, INT_MAX);
+  else std::fill(line_min_.begin() + c0, line_min_.begin() + c1, INT_MAX);
   constexpr int S = kBlock * kSuper;
   const int sx0 = c0 / S, nsx = (c1 - 1) / S - sx0 + 1, sy0 = y0 / S, nsy = (y1 - 1) / S - sy0 + 1;
   const int n_outer = o.col_major ? nsx : nsy, n_inner = o.col_major ? nsy : nsx;
@@ -508,6 +516,12 @@ bool PyramidInflater::scan_blocks(int c0, int c1, int y0, int y1, const Order& o
           const int y = nth(ry0, ry1, o.y_rev, o.col_major ? b : a);
           const int p = pix(c, y);
           if (p >= thr) continue;
+          // Dominance: an earlier pixel of the same line (row for sides,
+          // column otherwise), nearer the rectangle and no deeper, needs at
+          // least as much of every face as this one.
+          int& nearest = line_min_[o.col_major ? y : c];
+          if (p >= nearest) continue;
+          if (dominance_) nearest = p;
           if (cleared(c, y, depth_of(p), f)) continue;
           if (!constrain_pixel(c, y, p, u, v, f)) return false;
         }

@@ -188,6 +188,10 @@ class PyramidInflater {
   std::vector<double> mx_, my_;            // m-term: radius sqrt(1 + a^2) / min_check_distance
   double aR_ = 0, aL_ = 0, bT_ = 0, bB_ = 0, rsR_ = 0, rsL_ = 0, rsT_ = 0, rsB_ = 0;
   std::vector<int> dirty_;
+  // Per line of the region being scanned, the nearest obstacle depth met so
+  // far (biased); INT_MAX: none. Used only when dominance_ holds.
+  std::vector<int> line_min_;
+  bool dominance_ = false;
   // Staircases of the obstacle pixels that a lateral or a vertical face can
   // clear: per top-face position T (the least that clears the pixel), the
   // least right-face / greatest left-face position that clears it instead;

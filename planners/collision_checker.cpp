@@ -29,6 +29,7 @@ void CollisionCheckerConfig::validate() const {
   if (!(pixel_buffer >= 0.0 && pixel_buffer < 1e4)) bad("pixel_buffer", pixel_buffer);
   if (!(fov_clearance >= 0.0 && std::isfinite(fov_clearance))) bad("fov_clearance", fov_clearance);
   if (!(max_steps > 0)) bad("max_steps", max_steps);
+  if (!(near_duplicate_share > 0.0 && near_duplicate_share < 1e9)) bad("near_duplicate_share", near_duplicate_share);
 }
 
 InflationParams CollisionCheckerConfig::inflation_params() const {
@@ -105,6 +106,17 @@ int PyramidCollisionChecker::find_or_inflate_index(const Eigen::Vector3d& p_C, i
   if (!ok) {
     ++stats_.inflation_failures;
     return -1;
+  }
+  if (cfg_.near_duplicate_share <= 1.0) {
+    const double need = cfg_.near_duplicate_share * (made.right - made.left) * (made.bottom - made.top);
+    for (const Pyramid& q : pyramids_) {
+      const int w = std::min(made.right, q.right) - std::max(made.left, q.left);
+      const int h = std::min(made.bottom, q.bottom) - std::max(made.top, q.top);
+      if (q.depth >= made.depth && w > 0 && h > 0 && static_cast<double>(w) * h >= need) {
+        ++stats_.near_duplicates;
+        return -1;
+      }
+    }
   }
   ++stats_.pyramids_built;
   pyramids_.push_back(made);

@@ -43,6 +43,12 @@ struct CollisionCheckerConfig {
   /// Pyramids one trajectory may step through before it is called in
   /// collision (guards against endless zig-zags along pyramid faces).
   int max_steps = 64;
+  /// A new pyramid whose pixel rectangle lies at least this share inside an
+  /// existing one with a base at least as deep is not kept (the lookup that
+  /// asked for it fails): it would spend a pyramid on a sliver. > 1 (the
+  /// default): keep every pyramid. Measured (check --tests far, 12 frames):
+  /// 0.95 lowers FAR at cap 8 by < 0.01 but raises it unlimited by 0.02-0.035.
+  double near_duplicate_share = 2.0;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
@@ -54,6 +60,7 @@ class PyramidCollisionChecker {
   struct Stats {
     int pyramids_built = 0;        ///< pyramids made this frame
     int inflation_failures = 0;    ///< inflations that found no pyramid
+    int near_duplicates = 0;       ///< pyramids made but not kept (near_duplicate_share)
     double inflation_time_s = 0;   ///< wall time spent inflating this frame
     long checks = 0;               ///< trajectories checked this frame
   };

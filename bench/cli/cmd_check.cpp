@@ -89,21 +89,9 @@ void run_check(const CheckOptions& o) {
   for (CheckSceneSource s : sources) config_for(s);  // validate everything first
   const std::vector<std::string> far_settings{"A", "B"};
   auto far_config = [&](const std::string& setting) {
-    MonteCarloCheckConfig c = base;
-    c.scenes = o.far_scenes;
-    c.conservativeness_trajectories = o.far_trajectories;
-    c.trajectories.endpoints = EndpointRanges{1.5, 4.0, 1.5, 3.0};
-    c.trajectories.fov_margin = 0.0;
-    c.max_pyramids = {1, 2, 4, 8, 16, -1};
-    c.pyramid_time_budgets_s = {1.81e-3, 5e-3};
-    c.collision.min_check_distance = 1.0;
-    if (setting == "A") {
-      c.collision.planning_radius = 0.6;
-      c.collision.fov_clearance = 0.0;
-    } else {
-      c.collision.planning_radius = 0.46;
-      c.collision.fov_clearance = 0.26;
-    }
+    MonteCarloCheckConfig c = far_check_config(setting, o.far_scenes, o.far_trajectories);
+    c.seed = o.seed;
+    c.collision.no_return = base.collision.no_return;
     c.validate();
     return c;
   };
@@ -218,7 +206,8 @@ void run_check(const CheckOptions& o) {
             << o.far_trajectories << " trajectories; truth: occlusion-aware brute force)\n"
             << "  A: r 0.6 m, no FOV margin; B: r 0.46 m, FOV clearance 0.26 m; FAR = conservative / truly free\n"
             << "  setting  cap/budget   free/free  unsafe  conservative  collide/collide    FAR   pyr/frame"
-               "   | original FAR  pyr/frame | before FAR  pyr/frame\n";
+               "  near-dup   | original FAR  pyr/frame | before FAR  pyr/frame\n"
+            << "  (near-dup: pyramids >= 95 % inside an earlier one of the frame with a base as deep)\n";
     for (const std::string& st : far_settings) {
       const MonteCarloCheckConfig c = far_config(st);
       const ConservativenessCheckResult r = run_conservativeness_check(CheckSceneSource::kForestLine, c);
@@ -232,7 +221,8 @@ void run_check(const CheckOptions& o) {
         summary << "  " << st << "        " << label << std::string(label.size() < 11 ? 11 - label.size() : 0, ' ')
                 << fmt("%11.0f", t.truly_free - t.free_called_collision) << fmt("%8.0f", t.false_free)
                 << fmt("%14.0f", t.free_called_collision) << fmt("%17.0f", t.collision_called_collision)
-                << fmt("%8.3f", t.share_of_free_called_collision()) << fmt("%11.1f", sample_stats(cap.pyramids).mean);
+                << fmt("%8.3f", t.share_of_free_called_collision()) << fmt("%11.1f", sample_stats(cap.pyramids).mean)
+                << fmt("%10.0f", cap.near_duplicates);
         for (const char* which : {"original", "before_issue_12"}) {
           bool found = false;
           for (const auto& row : ref[which])
@@ -246,7 +236,7 @@ void run_check(const CheckOptions& o) {
         summary << "\n";
       }
     }
-    write("far", results, configs, {});
+    write("far", results, configs, {"caps with pyramid_time_budget_s > 0"});
   }
   std::cout << summary.str();
 }

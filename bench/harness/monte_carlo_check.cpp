@@ -126,6 +126,23 @@ void MonteCarloCheckConfig::validate() const {
     bad("MonteCarloCheckConfig.brute_force_spacing", brute_force_spacing);
 }
 
+MonteCarloCheckConfig far_check_config(const std::string& setting, int scenes, int trajectories) {
+  if (setting != "A" && setting != "B")
+    throw std::invalid_argument("far_check_config: setting must be A or B, got '" + setting + "'");
+  MonteCarloCheckConfig c;
+  c.scenes = scenes;
+  c.conservativeness_trajectories = trajectories;
+  c.trajectories.endpoints = EndpointRanges{1.5, 4.0, 1.5, 3.0};
+  c.trajectories.fov_margin = 0.0;
+  c.max_pyramids = {1, 2, 4, 8, 16, -1};
+  c.pyramid_time_budgets_s = {1.81e-3, 5e-3};
+  c.collision.min_check_distance = 1.0;
+  c.collision.planning_radius = setting == "A" ? 0.6 : 0.46;
+  c.collision.fov_clearance = setting == "A" ? 0.0 : 0.26;
+  c.validate();
+  return c;
+}
+
 // ---------------------------------------------------------------------------
 // Images, states, trajectories
 
@@ -628,6 +645,20 @@ ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, 
           r.false_free_examples.push_back({i, static_cast<long>(j), cr.max_pyramids});
       }
       cr.pyramids.push_back(checker.stats().pyramids_built);
+      const std::vector<Pyramid>& made = checker.pyramids();
+      for (std::size_t a = 1; a < made.size(); ++a) {
+        const Pyramid& P = made[a];
+        const double area = static_cast<double>(P.right - P.left) * (P.bottom - P.top);
+        for (std::size_t b = 0; b < a; ++b) {
+          const Pyramid& Q = made[b];
+          const double w = std::min(P.right, Q.right) - std::max(P.left, Q.left);
+          const double h = std::min(P.bottom, Q.bottom) - std::max(P.top, Q.top);
+          if (Q.depth >= P.depth && w > 0 && h > 0 && w * h >= 0.95 * area) {
+            ++cr.near_duplicates;
+            break;
+          }
+        }
+      }
     }
   }
   return r;
@@ -659,6 +690,7 @@ nlohmann::json to_json(const ConservativenessCheckResult& r) {
                     {"trajectories", c.trajectories},
                     {"called_free", c.called_free},
                     {"pyramids_per_scene", to_json(sample_stats(c.pyramids))},
+                    {"near_duplicate_pyramids", c.near_duplicates},
                     {"points", to_json(c.points)},
                     {"occlusion", to_json(c.occlusion)}});
   }
@@ -693,7 +725,8 @@ nlohmann::json to_json(const MonteCarloCheckConfig& c) {
         {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free" : "occupied"},
         {"pixel_buffer", cc.pixel_buffer},
         {"fov_clearance", cc.fov_clearance},
-        {"max_steps", cc.max_steps}}},
+        {"max_steps", cc.max_steps},
+        {"near_duplicate_share", cc.near_duplicate_share}}},
       {"trajectories",
        {{"v_lateral", d.v_lateral}, {"v_forward_max", d.v_forward_max}, {"a_lateral_on_y_C", d.a_lateral},
         {"fov_margin", d.fov_margin}, {"d_min", d.endpoints.d_min}, {"d_max", d.endpoints.d_max},

@@ -205,6 +205,16 @@ struct MonteCarloCheckConfig {
   static std::vector<double> log_spaced(double lo, double hi, int n);
 };
 
+/// Issue 12's false-alarm study, setting "A" (planning radius 0.6 m, min
+/// check distance 1 m, no FOV clearance) or "B" (0.46 m, 1 m, FOV clearance
+/// 0.26 m): forest-line frames (`scenes`, default all 54), 300 trajectories
+/// each with v0 = (U(-1,1), U(-1,1), U(0,4)) m/s, a0 = (0, -U(-5,5), 0)
+/// m/s^2, ending at rest at a uniform pixel of the whole image at depth
+/// U(1.5, 4) m after T ~ U(1.5, 3) s; caps 1, 2, 4, 8, 16, unlimited and
+/// pyramid time budgets 1.81 and 5 ms. Throws std::invalid_argument for
+/// another setting.
+MonteCarloCheckConfig far_check_config(const std::string& setting, int scenes = 54, int trajectories = 300);
+
 /// Summary of a sample of numbers (median: the upper median, as the original).
 struct SampleStats {
   int count = 0;
@@ -264,6 +274,9 @@ struct ConservativenessCapResult {
   ConservativenessTally points;     ///< truly free = in FOV and clear of observed points
   ConservativenessTally occlusion;  ///< truly free = in FOV and clear of observed points and occluded space
   std::vector<double> pyramids;     ///< per scene
+  /// Pyramids whose rectangle lies at least 95 % inside an earlier one of the
+  /// same frame with a base at least as deep (near duplicates), all scenes.
+  long near_duplicates = 0;
 };
 struct ConservativenessCheckResult {
   CheckSceneSource source = CheckSceneSource::kSynthetic;

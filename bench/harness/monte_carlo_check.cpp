@@ -419,10 +419,10 @@ CheckScene make_check_scene(CheckSceneSource source, const MonteCarloCheckConfig
     out.forest_seed = static_cast<std::uint64_t>(1 + (i / kPoses) % 3);
     const Forest forest = generate_forest(spec, out.forest_seed);
     const double s = static_cast<double>(i % kPoses) / (kPoses - 1);
-    Eigen::Vector3d p_WB = forest.start + s * (forest.goal - forest.start);
-    p_WB.z() = forest.ground.height(p_WB.x(), p_WB.y()) + 1.0;
+    Eigen::Vector3d p_WB = forest.mission.start + s * (forest.mission.goal - forest.mission.start);
+    p_WB.z() = forest.geometry.ground.height(p_WB.x(), p_WB.y()) + 1.0;
     const EmbreeDevice device;
-    const EmbreeScene scene(forest, device);
+    const EmbreeScene scene(forest.geometry, device);
     DepthCameraSpec cam_spec;
     cam_spec.intrinsics = config.intrinsics;
     DepthCamera camera(cam_spec);

@@ -56,7 +56,6 @@ p-value, verdict). Exit status: 0 no regression, 1 regression, 2 bad input
 
 import argparse
 import datetime
-import gzip
 import json
 import math
 import os
@@ -67,11 +66,14 @@ import sys
 import numpy as np
 from scipy import stats
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
+
 EXIT_OK, EXIT_REGRESSION, EXIT_BAD_INPUT = 0, 1, 2
 
 # Timing fields of an episode record: they differ run to run by nature.
-RECORD_TIMING_FIELDS = ("latency_cpu_s", "planner_stage_wall_s")
-FRAME_TIMING_FIELDS = ("latency_cpu_s", "latency_wall_s")
+RECORD_TIMING_FIELDS = rappids_records.RECORD_TIMING_FIELDS
+FRAME_TIMING_FIELDS = rappids_records.FRAME_TIMING_FIELDS
 
 # Both samples at most this size: exact p-value by enumeration.
 EXACT_MAX_N = 8
@@ -251,37 +253,12 @@ def load_counts(path):
     return doc["kernels"]
 
 
-def _open_episodes(run_dir):
-    plain = os.path.join(run_dir, "episodes.jsonl")
-    packed = plain + ".gz"
-    if os.path.isfile(plain):
-        return plain, open(plain, "r", encoding="utf-8")
-    if os.path.isfile(packed):
-        return packed, gzip.open(packed, "rt", encoding="utf-8")
-    raise BadInput(f"{plain}: no such file")
-
-
 def load_records(run_dir):
-    """{key: record} of a run directory's episodes.jsonl."""
-    path, f = _open_episodes(run_dir)
-    records = {}
+    """{key: record} of a run directory's episodes.jsonl (or .jsonl.gz)."""
     try:
-        with f:
-            for lineno, line in enumerate(f, start=1):
-                if not line.strip():
-                    continue
-                try:
-                    r = json.loads(line)
-                except json.JSONDecodeError as e:
-                    raise BadInput(f"{path}:{lineno}: malformed JSON: {e}")
-                if not isinstance(r, dict) or not isinstance(r.get("key"), str):
-                    raise BadInput(f"{path}:{lineno}: a record without a string \"key\"")
-                if r["key"] in records:
-                    raise BadInput(f"{path}:{lineno}: duplicate key {r['key']!r}")
-                records[r["key"]] = r
-    except (OSError, EOFError, UnicodeDecodeError) as e:
-        raise BadInput(f"{path}: cannot read: {e}")
-    return records
+        return rappids_records.records_by_key(run_dir)
+    except rappids_records.RecordError as e:
+        raise BadInput(str(e))
 
 
 def _rate(obj, where):
@@ -322,13 +299,7 @@ def _check_dir(run_dir):
 # Comparing
 # --------------------------------------------------------------------------
 
-def deterministic_view(record):
-    """The record without its timing fields (as bench/harness/suite_run.cpp)."""
-    r = {k: v for k, v in record.items() if k not in RECORD_TIMING_FIELDS}
-    if isinstance(r.get("frames"), list):
-        r["frames"] = [{k: v for k, v in f.items() if k not in FRAME_TIMING_FIELDS}
-                       if isinstance(f, dict) else f for f in r["frames"]]
-    return r
+deterministic_view = rappids_records.deterministic_view
 
 
 def _same_scalar(a, b):

@@ -19,7 +19,6 @@ speed, planner CPU latency p50) with a normal 95 % interval (mean +-
 1.96 sd / sqrt(n)). Reads episodes.jsonl or .jsonl.gz and
 run.json; scipy for the binomial test. Writes Markdown to OUT.md (default stdout).
 """
-import gzip
 import json
 import math
 import os
@@ -27,17 +26,17 @@ import sys
 
 from scipy.stats import binomtest
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
+
 CHANGES = ["fov-margin", "goal-progress", "thrust-command", "goal-yaw", "velocity-check", "thrust-adaptation"]
 
 
 def records(d):
-    for name in ("episodes.jsonl", "episodes.jsonl.gz"):
-        p = os.path.join(d, name)
-        if os.path.exists(p):
-            opener = gzip.open if name.endswith(".gz") else open
-            with opener(p, "rt") as f:
-                return [json.loads(line) for line in f if line.strip()]
-    sys.exit("paper_effects: no episodes.jsonl(.gz) in " + d)
+    try:
+        return rappids_records.read_records(d)
+    except rappids_records.RecordError as e:
+        sys.exit("paper_effects: " + str(e))
 
 
 def mcnemar_p(b, c):

@@ -27,6 +27,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
+
 
 def footer(fig, run):
     prov = run.get("provenance", {})
@@ -63,17 +66,8 @@ def variant_families(variants):
     return families
 
 
-def open_text(path):
-    return gzip.open(path, "rt") if path.endswith(".gz") else open(path)
-
-
 def episode_records(d):
-    for name in ("episodes.jsonl", "episodes.jsonl.gz"):
-        p = os.path.join(d, name)
-        if os.path.exists(p):
-            with open_text(p) as f:
-                return [json.loads(line) for line in f if line.strip()]
-    return []
+    return rappids_records.read_records(d, required=False)
 
 
 def plot_rates(d, out, run, summary):

@@ -1,0 +1,85 @@
+"""Reading rappids-bench episode records: the one Python module the scripts
+share (plots, paper effects, nightly comparison).
+
+A run directory holds its records in episodes.jsonl, or only gzipped as
+episodes.jsonl.gz (committed results). Each line is one JSON object; blank
+lines are skipped. Errors name the file and the 1-based line.
+
+The measured timings (planner latency, planner stage times) are the only
+fields that differ between two runs of the same episode; deterministic_view()
+strips them, as the C++ deterministic_view (bench/harness/suite_run.hpp) does.
+"""
+import gzip
+import json
+import os
+
+RECORD_TIMING_FIELDS = ("latency_cpu_s", "planner_stage_wall_s")
+FRAME_TIMING_FIELDS = ("latency_cpu_s", "latency_wall_s")
+
+
+class RecordError(ValueError):
+    """A run directory's records cannot be read; the message names file and line."""
+
+
+def episodes_path(run_dir):
+    """DIR/episodes.jsonl, else DIR/episodes.jsonl.gz, else None."""
+    plain = os.path.join(run_dir, "episodes.jsonl")
+    if os.path.isfile(plain):
+        return plain
+    packed = plain + ".gz"
+    return packed if os.path.isfile(packed) else None
+
+
+def _numbered_records(run_dir, required):
+    """(path, [(line number, record)]) of the run's records."""
+    path = episodes_path(run_dir)
+    if path is None:
+        if required:
+            raise RecordError(os.path.join(run_dir, "episodes.jsonl") + ": no such file (nor .gz)")
+        return None, []
+    opener = gzip.open if path.endswith(".gz") else open
+    out = []
+    try:
+        with opener(path, "rt", encoding="utf-8") as f:
+            for lineno, line in enumerate(f, start=1):
+                if not line.strip():
+                    continue
+                try:
+                    r = json.loads(line)
+                except json.JSONDecodeError as e:
+                    raise RecordError(f"{path}:{lineno}: malformed JSON: {e}")
+                if not isinstance(r, dict):
+                    raise RecordError(f"{path}:{lineno}: not a JSON object")
+                out.append((lineno, r))
+    except (OSError, EOFError, UnicodeDecodeError) as e:
+        raise RecordError(f"{path}: cannot read: {e}")
+    return path, out
+
+
+def read_records(run_dir, required=True):
+    """The run's records, in file order. With required=False a directory
+    without records gives []; otherwise RecordError."""
+    return [r for _, r in _numbered_records(run_dir, required)[1]]
+
+
+def records_by_key(run_dir):
+    """{key: record}; every record needs a string "key", keys are unique."""
+    path, numbered = _numbered_records(run_dir, True)
+    by_key = {}
+    for lineno, r in numbered:
+        key = r.get("key")
+        if not isinstance(key, str):
+            raise RecordError(f"{path}:{lineno}: a record without a string \"key\"")
+        if key in by_key:
+            raise RecordError(f"{path}:{lineno}: duplicate key {key!r}")
+        by_key[key] = r
+    return by_key
+
+
+def deterministic_view(record):
+    """The record without its measured timings."""
+    r = {k: v for k, v in record.items() if k not in RECORD_TIMING_FIELDS}
+    if isinstance(r.get("frames"), list):
+        r["frames"] = [{k: v for k, v in f.items() if k not in FRAME_TIMING_FIELDS}
+                       if isinstance(f, dict) else f for f in r["frames"]]
+    return r

@@ -131,7 +131,8 @@ def main():
               % (sorted(set(mine) - ours), sorted(theirs)))
         for key, r in theirs.items():
             d = nightly_compare.first_difference(deterministic_view(mine[key]), deterministic_view(r))
-            check(d is None, "%s differs from rappids-bench run's record at %s: %r against %r" % ((key,) + d))
+            if d is not None:
+                check(False, "%s differs from rappids-bench run's record at %s: %r against %r" % ((key,) + tuple(d)))
         scenes = {k.rsplit("/", 1)[0] for k in theirs}
         check(ours == {s + "/" + VARIANT for s in scenes}, "goal-window episodes %s for scenes %s"
               % (sorted(ours), sorted(scenes)))

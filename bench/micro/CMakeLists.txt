@@ -40,10 +40,11 @@ rappids_micro_variant("_planted3" 3)
 # 1 % refreshes the counts in the same commit (scripts/kernel_counts.py run
 # --out results/baselines/counts.json), as a change of records does.
 add_test(NAME nightly_ab COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_ab.py)
-set_tests_properties(nightly_ab PROPERTIES ENVIRONMENT "RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600)
+set_tests_properties(nightly_ab PROPERTIES ENVIRONMENT "RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600
+                     LABELS integration)
 if(EXISTS ${PROJECT_SOURCE_DIR}/results/baselines/counts.json)
   add_test(NAME kernel_counts
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/kernel_counts.py check
                    --driver ${PROJECT_BINARY_DIR}/bench/rappids_counts)
-  set_tests_properties(kernel_counts PROPERTIES TIMEOUT 900)
+  set_tests_properties(kernel_counts PROPERTIES TIMEOUT 900 LABELS reproducibility)
 endif()

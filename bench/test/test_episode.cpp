@@ -7,6 +7,7 @@
 
 #include "bench/harness/episode.hpp"
 #include "bench/harness/path_recorder.hpp"
+#include "bench/test/episode_test_scenes.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "bench/harness/variant.hpp"
 #include "metrics/records.hpp"
@@ -15,26 +16,6 @@
 
 namespace rappids {
 namespace {
-
-Forest single_trunk_forest(double trunk_x, double radius) {
-  Forest f;
-  f.mission.area_min = {0, -10};
-  f.mission.area_max = {40, 10};
-  f.mission.start = {0, 0, 1};
-  f.mission.goal = {30, 0, 1};
-  Cone c;
-  c.a = {trunk_x, 0, -0.5};
-  c.b = {trunk_x, 0, 10};
-  c.ra = radius;
-  c.rb = radius;
-  f.geometry.cones.push_back(c);
-  TreeInfo t;
-  t.base_xy = {trunk_x, 0};
-  t.first_cone = 0;
-  t.cone_count = 1;
-  f.trees.push_back(t);
-  return f;
-}
 
 EpisodeConfig test_config(const VariantSpec& v) {
   EpisodeConfig c;

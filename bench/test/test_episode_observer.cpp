@@ -11,6 +11,7 @@
 #include "bench/harness/path_recorder.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "bench/harness/variant.hpp"
+#include "bench/test/episode_test_scenes.hpp"
 #include "scenes/forest_generator.hpp"
 #include "scenes/forest_spec.hpp"
 
@@ -130,18 +131,8 @@ TEST(EpisodeObserver, SeesEveryEventInOrderAndDoesNotChangeTheRecord) {
 }
 
 TEST(EpisodeObserver, ACollisionComesWithItsContact) {
-  Forest f;
-  f.mission.area_min = {0, -10};
-  f.mission.area_max = {40, 10};
-  f.mission.start = {0, 0, 1};
-  f.mission.goal = {30, 0, 1};
-  Cone c;
-  c.a = {8, 0, -0.5};
-  c.b = {8, 0, 10};
-  c.ra = c.rb = 0.2;
-  f.geometry.cones.push_back(c);
   const EmbreeDevice device;
-  const World world(f, device);
+  const World world(single_trunk_forest(8.0, 0.2), device);
   EpisodeConfig cfg = short_config();
   cfg.settings.time_limit_s = 10.0;
   CheckingObserver obs;

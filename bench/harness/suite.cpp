@@ -11,6 +11,11 @@
 #include "scenes/random.hpp"
 
 namespace rappids {
+
+std::string episode_key(const std::string& scene_set, std::uint64_t scene_seed, std::uint64_t episode,
+                        const std::string& variant) {
+  return scene_set + "/s" + std::to_string(scene_seed) + "/e" + std::to_string(episode) + "/" + variant;
+}
 namespace {
 
 const SuiteSceneSet& set_at(const Suite& s, std::size_t i) {
@@ -81,7 +86,7 @@ std::vector<SuiteEpisode> Suite::episodes() const {
         const std::uint64_t eseed = episode_seed(si, scene_seed, e);
         for (std::size_t vi = 0; vi < variants.size(); ++vi) {
           SuiteEpisode ep;
-          ep.key = s.name + "/s" + std::to_string(scene_seed) + "/e" + std::to_string(e) + "/" + variants[vi].name;
+          ep.key = episode_key(s.name, scene_seed, e, variants[vi].name);
           ep.variant_index = vi;
           ep.scene_set_index = si;
           ep.scene_seed = scene_seed;

@@ -114,6 +114,11 @@ struct SuiteSceneSet {
   EpisodeConfig base;                   ///< before a variant is applied
 };
 
+/// An episode's key: "<set>/s<scene_seed>/e<episode>/<variant>" (the one
+/// place the format is written; run, merge and replay all use it).
+std::string episode_key(const std::string& scene_set, std::uint64_t scene_seed, std::uint64_t episode,
+                        const std::string& variant);
+
 /// One episode of a suite.
 struct SuiteEpisode {
   std::string key;                      ///< "<set>/s<scene_seed>/e<episode>/<variant>", unique

@@ -195,8 +195,7 @@ std::vector<std::string> suite_episode_keys(const nlohmann::json& suite) {
     for (std::uint64_t k = 0; k < seeds; ++k)
       for (std::uint64_t e = 0; e < per_scene; ++e)
         for (const nlohmann::json& v : variants)
-          keys.push_back(name + "/s" + std::to_string(first + k) + "/e" + std::to_string(e) + "/" +
-                         v.at("name").get<std::string>());
+          keys.push_back(episode_key(name, first + k, e, v.at("name").get<std::string>()));
   }
   return keys;
 }

@@ -29,6 +29,7 @@ void CollisionCheckerConfig::validate() const {
   if (!(pixel_buffer >= 0.0 && pixel_buffer < 1e4)) bad("pixel_buffer", pixel_buffer);
   if (!(fov_clearance >= 0.0 && std::isfinite(fov_clearance))) bad("fov_clearance", fov_clearance);
   if (!(max_steps > 0)) bad("max_steps", max_steps);
+  if (!(near_duplicate_share > 0.0 && near_duplicate_share < 1e9)) bad("near_duplicate_share", near_duplicate_share);
 }
 
 InflationParams CollisionCheckerConfig::inflation_params() const {
@@ -43,7 +44,7 @@ InflationParams CollisionCheckerConfig::inflation_params() const {
 
 PyramidCollisionChecker::PyramidCollisionChecker(const CollisionCheckerConfig& config)
     : cfg_(config), inflater_((config.validate(), config.inflation_params())) {
-  pyramids_.reserve(kMaxStored);
+  pyramids_.reserve(256);
 }
 
 void PyramidCollisionChecker::reset(const DepthImage& depth, const PinholeIntrinsics& K) {
@@ -52,8 +53,8 @@ void PyramidCollisionChecker::reset(const DepthImage& depth, const PinholeIntrin
   pyramids_.clear();
   cw_ = (K.width + kCell - 1) / kCell;
   ch_ = (K.height + kCell - 1) / kCell;
-  cell_count_.assign(static_cast<std::size_t>(cw_) * ch_, 0);
-  cell_items_.resize(static_cast<std::size_t>(cw_) * ch_ * kCellCap);
+  cells_.resize(static_cast<std::size_t>(cw_) * ch_);
+  for (auto& c : cells_) c.clear();
   stats_ = Stats{};
   ready_ = true;
   inflation_enabled_ = true;
@@ -69,67 +70,69 @@ void PyramidCollisionChecker::index_pyramid(int idx) {
   const int cy1 = std::min(ch_ - 1, static_cast<int>(std::floor((p.bottom - buf) / kCell)));
   for (int cy = cy0; cy <= cy1; ++cy) {
     for (int cx = cx0; cx <= cx1; ++cx) {
-      const std::size_t cell = static_cast<std::size_t>(cy) * cw_ + cx;
-      std::uint16_t* items = &cell_items_[cell * kCellCap];
-      int n = cell_count_[cell];
-      // Keep each cell's list ordered by volume, largest first; when full,
-      // the smallest is dropped (it stays usable through other cells).
-      if (n == kCellCap) {
-        if (pyramids_[items[n - 1]].volume >= p.volume) continue;
-        --n;
-      }
-      int i = n;
-      while (i > 0 && pyramids_[items[i - 1]].volume < p.volume) {
-        items[i] = items[i - 1];
-        --i;
-      }
-      items[i] = static_cast<std::uint16_t>(idx);
-      cell_count_[cell] = static_cast<std::uint8_t>(n + 1);
+      std::vector<std::uint32_t>& items = cells_[static_cast<std::size_t>(cy) * cw_ + cx];
+      // Ordered by volume, largest first (ties: the older first).
+      auto at = items.end();
+      while (at != items.begin() && pyramids_[*(at - 1)].volume < p.volume) --at;
+      items.insert(at, static_cast<std::uint32_t>(idx));
     }
   }
 }
 
-const Pyramid* PyramidCollisionChecker::find_pyramid(const Eigen::Vector3d& p_C,
-                                                     const Pyramid* exclude) const {
+int PyramidCollisionChecker::find_index(const Eigen::Vector3d& p_C, int exclude) const {
   const double z = p_C.z();
-  if (!(z > 0.0)) return nullptr;
+  if (!(z > 0.0)) return -1;
   const double u = K_.fx * p_C.x() / z + K_.cx, v = K_.fy * p_C.y() / z + K_.cy;
-  if (!(u >= 0.0 && u < K_.width && v >= 0.0 && v < K_.height)) return nullptr;
+  if (!(u >= 0.0 && u < K_.width && v >= 0.0 && v < K_.height)) return -1;
   const std::size_t cell =
       static_cast<std::size_t>(static_cast<int>(v) / kCell) * cw_ + static_cast<int>(u) / kCell;
-  const std::uint16_t* items = &cell_items_[cell * kCellCap];
-  const int n = cell_count_[cell];
-  for (int i = 0; i < n; ++i) {
-    const Pyramid& p = pyramids_[items[i]];
-    if (&p != exclude && p.contains_pixel(u, v, z, cfg_.pixel_buffer)) return &p;
+  for (const std::uint32_t i : cells_[cell]) {
+    const int idx = static_cast<int>(i);
+    if (idx != exclude && pyramids_[i].contains_pixel(u, v, z, cfg_.pixel_buffer)) return idx;
   }
-  return nullptr;
+  return -1;
 }
 
-const Pyramid* PyramidCollisionChecker::find_or_inflate(const Eigen::Vector3d& p_C,
-                                                        const Pyramid* exclude) {
-  if (const Pyramid* p = find_pyramid(p_C, exclude)) return p;
-  if (!inflation_enabled_) return nullptr;
-  if (cfg_.max_pyramids > 0 && stats_.pyramids_built >= cfg_.max_pyramids) return nullptr;
-  if (cfg_.pyramid_time_budget_s > 0.0 && stats_.inflation_time_s >= cfg_.pyramid_time_budget_s)
-    return nullptr;
+int PyramidCollisionChecker::find_or_inflate_index(const Eigen::Vector3d& p_C, int exclude) {
+  const int found = find_index(p_C, exclude);
+  if (found >= 0) return found;
+  if (!inflation_enabled_) return -1;
+  if (cfg_.max_pyramids > 0 && stats_.pyramids_built >= cfg_.max_pyramids) return -1;
+  if (cfg_.pyramid_time_budget_s > 0.0 && stats_.inflation_time_s >= cfg_.pyramid_time_budget_s) return -1;
   const auto t0 = std::chrono::steady_clock::now();
   Pyramid made;
   const bool ok = inflater_.inflate(p_C, made);
-  stats_.inflation_time_s +=
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  stats_.inflation_time_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!ok) {
     ++stats_.inflation_failures;
-    return nullptr;
+    return -1;
+  }
+  if (cfg_.near_duplicate_share <= 1.0) {
+    const double need = cfg_.near_duplicate_share * (made.right - made.left) * (made.bottom - made.top);
+    for (const Pyramid& q : pyramids_) {
+      const int w = std::min(made.right, q.right) - std::max(made.left, q.left);
+      const int h = std::min(made.bottom, q.bottom) - std::max(made.top, q.top);
+      if (q.depth >= made.depth && w > 0 && h > 0 && static_cast<double>(w) * h >= need) {
+        ++stats_.near_duplicates;
+        return -1;
+      }
+    }
   }
   ++stats_.pyramids_built;
-  if (static_cast<int>(pyramids_.size()) < kMaxStored) {
-    pyramids_.push_back(made);
-    index_pyramid(static_cast<int>(pyramids_.size()) - 1);
-    return &pyramids_.back();
-  }
-  scratch_ = made;
-  return &scratch_;
+  pyramids_.push_back(made);
+  const int idx = static_cast<int>(pyramids_.size()) - 1;
+  index_pyramid(idx);
+  return idx;
+}
+
+const Pyramid* PyramidCollisionChecker::find_pyramid(const Eigen::Vector3d& p_C, const Pyramid* exclude) const {
+  const int i = find_index(p_C, index_of(exclude));
+  return i < 0 ? nullptr : &pyramids_[static_cast<std::size_t>(i)];
+}
+
+const Pyramid* PyramidCollisionChecker::find_or_inflate(const Eigen::Vector3d& p_C, const Pyramid* exclude) {
+  const int i = find_or_inflate_index(p_C, index_of(exclude));
+  return i < 0 ? nullptr : &pyramids_[static_cast<std::size_t>(i)];
 }
 
 // Each depth-monotonic section is walked from its deepest end: the deepest
@@ -159,16 +162,16 @@ bool PyramidCollisionChecker::is_collision_free(const Trajectory& traj_C) {
     const double za = z_at(ta), zb = z_at(tb);
     if (za < m && zb < m) continue;
     SectionCurve curve = zb >= za ? SectionCurve::make(traj_C, tb, ta) : SectionCurve::make(traj_C, ta, tb);
-    const Pyramid* last = nullptr;  // the pyramid the remainder just left
+    int last = -1;  // the pyramid the remainder just left
     while (true) {
       // Deepest remaining point: s = t q(t) at lambda = 0.
       const double t = curve.t_from;
       const Eigen::Vector3d deep(t * curve.b[0][0], t * curve.b[1][0], t * curve.b[2][0]);
       if (deep.z() < m) break;  // the rest is shallower: not checked
       if (++steps > cfg_.max_steps) return false;
-      const Pyramid* p = find_or_inflate(deep, last);
-      if (p == nullptr) return false;
-      const double lambda = certified_inside_prefix(curve, p->normals);
+      const int p = find_or_inflate_index(deep, last);
+      if (p < 0) return false;
+      const double lambda = certified_inside_prefix(curve, pyramids_[static_cast<std::size_t>(p)].normals);
       if (lambda >= 1.0) break;
       if (!(lambda > 0.0)) return false;
       curve.keep_after(lambda);

@@ -43,6 +43,12 @@ struct CollisionCheckerConfig {
   /// Pyramids one trajectory may step through before it is called in
   /// collision (guards against endless zig-zags along pyramid faces).
   int max_steps = 64;
+  /// A new pyramid whose pixel rectangle lies at least this share inside an
+  /// existing one with a base at least as deep is not kept (the lookup that
+  /// asked for it fails): it would spend a pyramid on a sliver. > 1 (the
+  /// default): keep every pyramid. Measured (check --tests far, 12 frames):
+  /// 0.95 lowers FAR at cap 8 by < 0.01 but raises it unlimited by 0.02-0.035.
+  double near_duplicate_share = 2.0;
 
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
@@ -54,6 +60,7 @@ class PyramidCollisionChecker {
   struct Stats {
     int pyramids_built = 0;        ///< pyramids made this frame
     int inflation_failures = 0;    ///< inflations that found no pyramid
+    int near_duplicates = 0;       ///< pyramids made but not kept (near_duplicate_share)
     double inflation_time_s = 0;   ///< wall time spent inflating this frame
     long checks = 0;               ///< trajectories checked this frame
   };
@@ -66,11 +73,14 @@ class PyramidCollisionChecker {
   void reset(const DepthImage& depth, const PinholeIntrinsics& K);
 
   /// Requires traj_C to start at the origin (throws std::invalid_argument
-  /// otherwise). Allocates nothing.
+  /// otherwise). Allocates only when the frame's store outgrows what earlier
+  /// frames left (its capacity is kept across frames).
   bool is_collision_free(const Trajectory& traj_C);
 
   /// An existing pyramid other than `exclude` containing p_C (pixel_buffer
-  /// inside, base deeper), largest first, or nullptr.
+  /// inside, base deeper), largest first, or nullptr. Every pyramid made
+  /// this frame is stored and found (no per-cell or per-frame limit).
+  /// Pointers stay valid until the next pyramid is made or reset().
   const Pyramid* find_pyramid(const Eigen::Vector3d& p_C, const Pyramid* exclude = nullptr) const;
   /// find_pyramid, else inflates (and stores) a new one if the caps allow;
   /// nullptr if there is none.
@@ -86,9 +96,16 @@ class PyramidCollisionChecker {
 
  private:
   static constexpr int kCell = 16;     // index cell size [px]
-  static constexpr int kCellCap = 16;  // pyramids listed per cell
-  static constexpr int kMaxStored = 4096;
   void index_pyramid(int idx);
+  // Index-based forms of the lookups (-1: none), so that references survive
+  // the store growing.
+  int find_index(const Eigen::Vector3d& p_C, int exclude) const;
+  int find_or_inflate_index(const Eigen::Vector3d& p_C, int exclude);
+  int index_of(const Pyramid* p) const {
+    return p != nullptr && p >= pyramids_.data() && p < pyramids_.data() + pyramids_.size()
+               ? static_cast<int>(p - pyramids_.data())
+               : -1;
+  }
 
   CollisionCheckerConfig cfg_;
   PyramidInflater inflater_;
@@ -96,10 +113,10 @@ class PyramidCollisionChecker {
   bool ready_ = false;
   bool inflation_enabled_ = true;
   std::vector<Pyramid> pyramids_;
-  Pyramid scratch_;                    // a pyramid that did not fit the store
   int cw_ = 0, ch_ = 0;                // index cells
-  std::vector<std::uint8_t> cell_count_;
-  std::vector<std::uint16_t> cell_items_;
+  // Per cell, the pyramids that can hold a point of it, largest volume
+  // first. Lists keep their capacity across frames.
+  std::vector<std::vector<std::uint32_t>> cells_;
   Stats stats_;
 };
 

@@ -25,6 +25,14 @@
 // every position the face can still take (between the sample point and its
 // current position), which makes it monotone too.
 //
+// Choosing the faces: each obstacle pixel not cleared by the expanded
+// rectangle's faces names, for each face that can clear it, the outermost
+// position that does (monotone, as above). A pixel with one usable face moves
+// that face's bound; a pixel with a lateral and a vertical option becomes a
+// pair "R <= a or T >= b" in a staircase, and choose_rect then takes the
+// largest-area rectangle within the bounds that meets every pair (exact over
+// the recorded positions), instead of deciding pixel by pixel.
+//
 // Why the pyramid is clear: every pixel of the expanded rectangle is at least
 // base + radius deep, so everything it shows or hides is at least radius
 // behind the base plane; every other pixel nearer than that is cleared by a
@@ -110,6 +118,14 @@ void PyramidInflater::reset(const DepthImage& depth, const PinholeIntrinsics& K)
     my_[y] = p_.radius * sqy_[y] / p_.min_check_distance;
   }
   dirty_.resize(std::max(bw_, bh_) + 1);
+  line_min_.assign(std::max(w_, h_), INT_MAX);
+  // Each region is scanned away from the rectangle; the face positions a
+  // pixel needs are monotone in its distance from the rectangle and its
+  // depth when radius <= min_check_distance (the m-term's slope), which
+  // lets a line's later pixels that are no nearer be skipped.
+  dominance_ = p_.radius <= p_.min_check_distance;
+  for (auto* st : {&st_tr_, &st_tl_, &st_br_, &st_bl_}) st->assign(h_ + 1, 0);
+  for (auto* cand : {&cand_t_, &cand_b_, &cand_tr_, &cand_tl_, &cand_br_, &cand_bl_}) cand->reserve(h_ + 1);
   colmin_.resize(w_);
   blocks_valid_ = false;
 }
@@ -296,56 +312,112 @@ int PyramidInflater::bottom_allowed(int y, double d) const {
 
 // ---- shrinking --------------------------------------------------------------
 
-bool PyramidInflater::separate_pixel(int c, int y, int p, double u, double v, Rect& f) {
-  const int mm = p + bias_;
-  const double d = (mm == 0) ? K_.min_range : mm * 1e-3;
+// A pixel (column c, row y, biased depth p) that the bounds f do not clear.
+// Only faces on the far side of the pixel from the point can clear it, and
+// each option must keep the point pixel_buffer inside; so a pixel has at most
+// one lateral (right or left) and one vertical (top or bottom) option.
+bool PyramidInflater::constrain_pixel(int c, int y, int p, double u, double v, Rect& f) {
+  const double d = depth_of(p);
   const double buf = p_.pixel_buffer;
-  long best_loss = LONG_MAX;
-  int which = -1, pos = 0;
-  const long hgt = f.b - f.t, wid = f.r - f.l;
-  // Each option must keep the sample point pixel_buffer inside. A face that
-  // already clears the pixel (threshold rounding) needs no move.
-  // Only faces on the far side of the pixel from the point can clear it.
+  int R = INT_MIN, L = INT_MAX, T = INT_MAX, B = INT_MIN;  // unusable
   if (c > u + buf) {
-    const int R = right_allowed(c, d);
-    if (c >= f.r && R >= f.r) return true;
-    if (R > u + buf && R < f.r) {
-      const long loss = (f.r - R) * hgt;
-      if (loss < best_loss) { best_loss = loss; which = 0; pos = R; }
-    }
-  }
-  if (c + 1 < u - buf) {
-    const int L = left_allowed(c, d);
-    if (c < f.l && L <= f.l) return true;
-    if (L < u - buf && L > f.l) {
-      const long loss = (L - f.l) * hgt;
-      if (loss < best_loss) { best_loss = loss; which = 2; pos = L; }
-    }
+    const int a = right_allowed(c, d);
+    if (a > u + buf) R = a;
+  } else if (c + 1 < u - buf) {
+    const int a = left_allowed(c, d);
+    if (a < u - buf) L = a;
   }
   if (y + 1 < v - buf) {
-    const int T = top_allowed(y, d);
-    if (y < f.t && T <= f.t) return true;
-    if (T < v - buf && T > f.t) {
-      const long loss = (T - f.t) * wid;
-      if (loss < best_loss) { best_loss = loss; which = 1; pos = T; }
+    const int a = top_allowed(y, d);
+    if (a < v - buf) T = a;
+  } else if (y > v + buf) {
+    const int a = bottom_allowed(y, d);
+    if (a > v + buf) B = a;
+  }
+  // A bound that already clears it (threshold rounding of cleared()).
+  if ((R != INT_MIN && R >= f.r) || (L != INT_MAX && L <= f.l) || (T != INT_MAX && T <= f.t) ||
+      (B != INT_MIN && B >= f.b))
+    return true;
+  const bool lateral = R != INT_MIN || L != INT_MAX, vertical = T != INT_MAX || B != INT_MIN;
+  if (!lateral && !vertical) return false;
+  if (!lateral || !vertical) {
+    // One option: every pyramid must take it, so the bound moves.
+    if (R != INT_MIN) f.r = R;
+    else if (L != INT_MAX) f.l = L;
+    else if (T != INT_MAX) f.t = T;
+    else f.b = B;
+    set_faces(f);
+    return true;
+  }
+  // Two options: which one is decided over all pixels at once (choose_rect).
+  if (T != INT_MAX) {
+    if (R != INT_MIN) st_tr_[T] = std::min(st_tr_[T], R);
+    else st_tl_[T] = std::max(st_tl_[T], L);
+  } else {
+    if (R != INT_MIN) st_br_[B] = std::min(st_br_[B], R);
+    else st_bl_[B] = std::max(st_bl_[B], L);
+  }
+  return true;
+}
+
+// Every recorded pixel asks "right face <= R or top face >= T" (or the
+// mirrored pairs). For a top face at T, the pixels recorded above T are not
+// cleared by it, so the right face must be <= the least R recorded at rows
+// > T (a suffix minimum), the left face >= the greatest L; likewise for the
+// bottom face. Only the rows where something is recorded (and the bound
+// itself) are candidate positions: between them moving a face in only loses
+// area. All pairs (T, B) are tried, largest possible area first, with the
+// area bound cutting the search short.
+bool PyramidInflater::choose_rect(double u, double v, Rect& f) {
+  const double buf = p_.pixel_buffer;
+  const int t_max = static_cast<int>(std::ceil(v - buf)) - 1;   // largest T < v - buf
+  const int b_min = static_cast<int>(std::floor(v + buf)) + 1;  // least B > v + buf
+  if (f.t > t_max || f.b < b_min) return false;
+  cand_t_.clear(); cand_tr_.clear(); cand_tl_.clear();
+  int sr = INT_MAX, sl = INT_MIN;
+  for (int t = t_max; t >= f.t; --t) {
+    if (t == f.t || st_tr_[t] != INT_MAX || st_tl_[t] != INT_MIN) {
+      cand_t_.push_back(t);
+      cand_tr_.push_back(sr);
+      cand_tl_.push_back(sl);
+    }
+    sr = std::min(sr, st_tr_[t]);
+    sl = std::max(sl, st_tl_[t]);
+  }
+  cand_b_.clear(); cand_br_.clear(); cand_bl_.clear();
+  sr = INT_MAX;
+  sl = INT_MIN;
+  for (int b = b_min; b <= f.b; ++b) {
+    if (b == f.b || st_br_[b] != INT_MAX || st_bl_[b] != INT_MIN) {
+      cand_b_.push_back(b);
+      cand_br_.push_back(sr);
+      cand_bl_.push_back(sl);
+    }
+    sr = std::min(sr, st_br_[b]);
+    sl = std::max(sl, st_bl_[b]);
+  }
+  const long wmax = f.r - f.l;
+  long best = 0;
+  Rect out{};
+  // Candidates were collected inward-first; walk them outward-first.
+  for (int i = static_cast<int>(cand_t_.size()) - 1; i >= 0; --i) {
+    const int T = cand_t_[i];
+    if (wmax * (f.b - T) <= best) break;
+    for (int j = static_cast<int>(cand_b_.size()) - 1; j >= 0; --j) {
+      const int B = cand_b_[j];
+      if (wmax * (B - T) <= best) break;
+      const int R = std::min({f.r, cand_tr_[i], cand_br_[j]});
+      const int L = std::max({f.l, cand_tl_[i], cand_bl_[j]});
+      if (!(L + buf < u && u < R - buf)) continue;
+      const long area = static_cast<long>(R - L) * (B - T);
+      if (area > best) {
+        best = area;
+        out = {L, T, R, B};
+      }
     }
   }
-  if (y > v + buf) {
-    const int B = bottom_allowed(y, d);
-    if (y >= f.b && B >= f.b) return true;
-    if (B > v + buf && B < f.b) {
-      const long loss = (f.b - B) * wid;
-      if (loss < best_loss) { best_loss = loss; which = 3; pos = B; }
-    }
-  }
-  switch (which) {
-    case 0: f.r = pos; break;
-    case 1: f.t = pos; break;
-    case 2: f.l = pos; break;
-    case 3: f.b = pos; break;
-    default: return false;
-  }
-  set_faces(f);
+  if (best == 0) return false;
+  f = out;
   return true;
 }
 
@@ -371,6 +443,8 @@ inline int nth(int lo, int hi, bool rev, int i) { return rev ? hi - 1 - i : lo +
 bool PyramidInflater::scan_region(int c0, int c1, int y0, int y1, const Order& o, int thr, double u,
                                   double v, Rect& f) {
   if (c0 >= c1 || y0 >= y1) return true;
+  if (o.col_major) std::fill(line_min_.begin() + y0, line_min_.begin() + y1, INT_MAX);
+  else std::fill(line_min_.begin() + c0, line_min_.begin() + c1, INT_MAX);
   constexpr int S = kBlock * kSuper;
   const int sx0 = c0 / S, nsx = (c1 - 1) / S - sx0 + 1, sy0 = y0 / S, nsy = (y1 - 1) / S - sy0 + 1;
   const int n_outer = o.col_major ? nsx : nsy, n_inner = o.col_major ? nsy : nsx;
@@ -442,8 +516,14 @@ bool PyramidInflater::scan_blocks(int c0, int c1, int y0, int y1, const Order& o
           const int y = nth(ry0, ry1, o.y_rev, o.col_major ? b : a);
           const int p = pix(c, y);
           if (p >= thr) continue;
+          // Dominance: an earlier pixel of the same line (row for sides,
+          // column otherwise), nearer the rectangle and no deeper, needs at
+          // least as much of every face as this one.
+          int& nearest = line_min_[o.col_major ? y : c];
+          if (p >= nearest) continue;
+          if (dominance_) nearest = p;
           if (cleared(c, y, depth_of(p), f)) continue;
-          if (!separate_pixel(c, y, p, u, v, f)) return false;
+          if (!constrain_pixel(c, y, p, u, v, f)) return false;
         }
     }
   return true;
@@ -466,8 +546,25 @@ bool PyramidInflater::shrink(const Rect& e, int thr, double u, double v, Rect& f
   for (int y = 0; y < e.t; ++y)
     if (!(ay_[e.t] - ay_[y + 1] >= my_[y + 1])) { band_t_ = y; break; }
   set_faces(f);
-  // Sides first (their pixels mostly have a single face to move), then corners.
-  // {col_major, c_rev, y_rev}: nearest to the rectangle first.
+  std::fill(st_tr_.begin(), st_tr_.end(), INT_MAX);
+  std::fill(st_tl_.begin(), st_tl_.end(), INT_MIN);
+  std::fill(st_br_.begin(), st_br_.end(), INT_MAX);
+  std::fill(st_bl_.begin(), st_bl_.end(), INT_MIN);
+  // f holds the bounds every pyramid must keep (faces no pixel lets pass);
+  // pixels they clear need nothing. The strips in line with the point
+  // first: their pixels have a single option and move a bound, which then
+  // clears much of the rest.
+  const double buf = p_.pixel_buffer;
+  const int cs0 = std::max(e.l, static_cast<int>(std::ceil(u - buf - 1.0)));
+  const int cs1 = std::min(e.r, static_cast<int>(std::floor(u + buf)) + 1);
+  const int ys0 = std::max(e.t, static_cast<int>(std::ceil(v - buf - 1.0)));
+  const int ys1 = std::min(e.b, static_cast<int>(std::floor(v + buf)) + 1);
+  if (!scan_region(cs0, cs1, e.b, band_b_, {false, false, false}, thr, u, v, f)) return false;
+  if (!scan_region(cs0, cs1, band_t_, e.t, {false, false, true}, thr, u, v, f)) return false;
+  if (!scan_region(e.r, band_r_, ys0, ys1, {true, false, false}, thr, u, v, f)) return false;
+  if (!scan_region(band_l_, e.l, ys0, ys1, {true, true, false}, thr, u, v, f)) return false;
+  // Then sides and corners, nearest to the rectangle first
+  // ({col_major, c_rev, y_rev}).
   if (!scan_region(e.r, band_r_, e.t, e.b, {true, false, false}, thr, u, v, f)) return false;
   if (!scan_region(band_l_, e.l, e.t, e.b, {true, true, false}, thr, u, v, f)) return false;
   if (!scan_region(e.l, e.r, band_t_, e.t, {false, false, true}, thr, u, v, f)) return false;
@@ -476,7 +573,7 @@ bool PyramidInflater::shrink(const Rect& e, int thr, double u, double v, Rect& f
   if (!scan_region(e.r, band_r_, e.b, band_b_, {false, false, false}, thr, u, v, f)) return false;
   if (!scan_region(band_l_, e.l, band_t_, e.t, {false, true, true}, thr, u, v, f)) return false;
   if (!scan_region(band_l_, e.l, e.b, band_b_, {false, true, false}, thr, u, v, f)) return false;
-  return true;
+  return choose_rect(u, v, f);
 }
 
 bool PyramidInflater::inflate(const Eigen::Vector3d& p_C, Pyramid& out) {

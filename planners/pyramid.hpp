@@ -88,11 +88,15 @@ class PyramidInflater {
   /// Inflates a pyramid around the point p_C (camera frame): from the pixel
   /// the point projects to, grows a rectangle edge by edge in a spiral while
   /// every pixel inside is at least p_C.z + radius deep, sets the base at the
-  /// nearest depth inside minus radius, then shrinks the rectangle until
+  /// nearest depth inside minus radius, then shrinks the rectangle so that
   /// every closer pixel (an obstacle) is at least radius from the pyramid
-  /// beyond min_check_distance. Returns false if no pyramid containing the
-  /// point (pixel_buffer inside its rectangle, base deeper) exists this way,
-  /// e.g. the point is too close to an obstacle or out of the usable FOV.
+  /// beyond min_check_distance. Of all the rectangles inside the grown one
+  /// that clear every obstacle pixel (each by whichever of its faces it is
+  /// tested against) and keep the point pixel_buffer inside, it keeps the one
+  /// of largest image area (= volume at the fixed base), up to the
+  /// conservative rounding of each pixel's face positions; see shrink().
+  /// Returns false if no such pyramid exists, e.g. the point is too close
+  /// to an obstacle or out of the usable FOV.
   bool inflate(const Eigen::Vector3d& p_C, Pyramid& out);
 
   /// The usable pixel area [left, right) x [top, bottom) (the image minus
@@ -116,7 +120,13 @@ class PyramidInflater {
   struct Order { bool col_major, c_rev, y_rev; };
   bool scan_region(int c0, int c1, int y0, int y1, const Order& o, int thr, double u, double v, Rect& f);
   bool scan_blocks(int c0, int c1, int y0, int y1, const Order& o, int thr, double u, double v, Rect& f);
-  bool separate_pixel(int c, int y, int p, double u, double v, Rect& f);
+  /// Records what an obstacle pixel not cleared by the bounds f needs: with
+  /// one usable face, that face's bound moves (f); with two (one lateral,
+  /// one vertical), the pair goes into a staircase. False if none can.
+  bool constrain_pixel(int c, int y, int p, double u, double v, Rect& f);
+  /// The largest-area rectangle inside the bounds f meeting every recorded
+  /// pair; false if none keeps the point pixel_buffer inside.
+  bool choose_rect(double u, double v, Rect& f);
   // Separation predicates: obstacle pixel at depth d [m] against a face.
   bool face_clears(double diff, double h_edge, double h_face, double s_min, double d) const;
   bool sep_right(int R, int c, double d) const;
@@ -178,6 +188,17 @@ class PyramidInflater {
   std::vector<double> mx_, my_;            // m-term: radius sqrt(1 + a^2) / min_check_distance
   double aR_ = 0, aL_ = 0, bT_ = 0, bB_ = 0, rsR_ = 0, rsL_ = 0, rsT_ = 0, rsB_ = 0;
   std::vector<int> dirty_;
+  // Per line of the region being scanned, the nearest obstacle depth met so
+  // far (biased); INT_MAX: none. Used only when dominance_ holds.
+  std::vector<int> line_min_;
+  bool dominance_ = false;
+  // Staircases of the obstacle pixels that a lateral or a vertical face can
+  // clear: per top-face position T (the least that clears the pixel), the
+  // least right-face / greatest left-face position that clears it instead;
+  // likewise per bottom-face position B. INT_MAX / INT_MIN: none.
+  std::vector<int> st_tr_, st_tl_, st_br_, st_bl_;
+  // Candidate rows for the enumeration (scratch).
+  std::vector<int> cand_t_, cand_b_, cand_tr_, cand_tl_, cand_br_, cand_bl_;
   std::vector<std::int16_t> colmin_;
   // Per inflation: sqrt(1 + a^2) at the sample point, and the face positions
   // beyond which an option no longer keeps the point inside.

@@ -1,9 +1,11 @@
 // `rappids-bench check`: the RAPPIDS paper's three Monte-Carlo tests
 // (collision-checking time, trajectories per time budget, conservativeness)
-// on synthetic and forest-rendered depth images; one JSON file per test
-// (check_timing.json, check_budget.json, check_conservativeness.json) with
-// provenance and the original code's reference figures; plots:
-// scripts/plot_check.py.
+// on synthetic and forest-rendered depth images, and issue 12's false-alarm
+// study ("far": forest-line frames, settings A and B, per pyramid cap and
+// time budget, beside the original code's figures); one JSON file per test
+// (check_timing.json, check_budget.json, check_conservativeness.json,
+// check_far.json) with provenance and the original code's reference
+// figures; plots: scripts/plot_check.py.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,6 +32,8 @@ struct CheckOptions {
   std::uint64_t seed = 1;
   int trajectories = 1000;       // conservativeness, per scene
   int timing_trajectories = 10000;
+  int far_scenes = 54;           // far: forest-line frames
+  int far_trajectories = 300;    // far: trajectories per frame
   std::string no_return = "free";
   double fov_clearance = MonteCarloCheckConfig::default_collision().fov_clearance;  // 0.26 m
   bool vertical = false;
@@ -71,8 +75,8 @@ void run_check(const CheckOptions& o) {
   std::vector<CheckSceneSource> sources;
   for (const std::string& s : o.sources) sources.push_back(check_scene_source_from_string(s));
   for (const std::string& t : o.tests)
-    if (t != "timing" && t != "budget" && t != "conservativeness")
-      throw std::invalid_argument("--tests takes timing, budget, conservativeness; got '" + t + "'");
+    if (t != "timing" && t != "budget" && t != "conservativeness" && t != "far")
+      throw std::invalid_argument("--tests takes timing, budget, conservativeness, far; got '" + t + "'");
   auto config_for = [&](CheckSceneSource s) {
     MonteCarloCheckConfig c = base;
     if (s == CheckSceneSource::kSynthetic) c.scenes = o.scenes_count > 0 ? o.scenes_count : kDefaultSyntheticScenes;
@@ -83,6 +87,15 @@ void run_check(const CheckOptions& o) {
     return c;
   };
   for (CheckSceneSource s : sources) config_for(s);  // validate everything first
+  const std::vector<std::string> far_settings{"A", "B"};
+  auto far_config = [&](const std::string& setting) {
+    MonteCarloCheckConfig c = far_check_config(setting, o.far_scenes, o.far_trajectories);
+    c.seed = o.seed;
+    c.collision.no_return = base.collision.no_return;
+    c.validate();
+    return c;
+  };
+  for (const std::string& st : far_settings) far_config(st);
 
   const std::filesystem::path dir(o.out);
   std::filesystem::create_directories(dir);
@@ -186,6 +199,45 @@ void run_check(const CheckOptions& o) {
     summary << "  reference (original code, synthetic, its definition B): 7.3 % (1 pyramid), 5.3 % (5), 4.3 % (15)\n";
     write("conservativeness", results, configs, {});
   }
+  if (has("far")) {
+    nlohmann::json results, configs;
+    const nlohmann::json ref = check_reference("far");
+    summary << "\nfar: issue 12's false alarms on forest-line frames (" << o.far_scenes << " frames x "
+            << o.far_trajectories << " trajectories; truth: occlusion-aware brute force)\n"
+            << "  A: r 0.6 m, no FOV margin; B: r 0.46 m, FOV clearance 0.26 m; FAR = conservative / truly free\n"
+            << "  setting  cap/budget   free/free  unsafe  conservative  collide/collide    FAR   pyr/frame"
+               "  near-dup   | original FAR  pyr/frame | before FAR  pyr/frame\n"
+            << "  (near-dup: pyramids >= 95 % inside an earlier one of the frame with a base as deep)\n";
+    for (const std::string& st : far_settings) {
+      const MonteCarloCheckConfig c = far_config(st);
+      const ConservativenessCheckResult r = run_conservativeness_check(CheckSceneSource::kForestLine, c);
+      results[st] = to_json(r);
+      configs[st] = to_json(c);
+      for (const ConservativenessCapResult& cap : r.caps) {
+        const ConservativenessTally& t = cap.occlusion;
+        std::string label = cap.pyramid_time_budget_s > 0 ? fmt("%.2f ms", 1e3 * cap.pyramid_time_budget_s)
+                            : cap.max_pyramids < 0      ? std::string("unlimited")
+                                                        : fmt("cap %.0f", cap.max_pyramids);
+        summary << "  " << st << "        " << label << std::string(label.size() < 11 ? 11 - label.size() : 0, ' ')
+                << fmt("%11.0f", t.truly_free - t.free_called_collision) << fmt("%8.0f", t.false_free)
+                << fmt("%14.0f", t.free_called_collision) << fmt("%17.0f", t.collision_called_collision)
+                << fmt("%8.3f", t.share_of_free_called_collision()) << fmt("%11.1f", sample_stats(cap.pyramids).mean)
+                << fmt("%10.0f", cap.near_duplicates);
+        for (const char* which : {"original", "before_issue_12"}) {
+          bool found = false;
+          for (const auto& row : ref[which])
+            if (cap.pyramid_time_budget_s < 0 && row["setting"] == st && row["max_pyramids"] == cap.max_pyramids) {
+              summary << "   | " << fmt("%10.3f", row["far"].get<double>())
+                      << fmt("%11.1f", row["pyramids_per_frame"].get<double>());
+              found = true;
+            }
+          if (!found) summary << "   |          -          -";
+        }
+        summary << "\n";
+      }
+    }
+    write("far", results, configs, {"caps with pyramid_time_budget_s > 0"});
+  }
   std::cout << summary.str();
 }
 
@@ -196,9 +248,9 @@ void add_check_command(CLI::App& app, const std::string& command_line) {
   auto* sub = app.add_subcommand(
       "check", "the RAPPIDS paper's Monte-Carlo tests: collision-check timing, trajectories per budget, "
                "conservativeness (plot: scripts/plot_check.py)");
-  sub->add_option("--scenes", o->sources, "scene sources: synthetic, forest (default both)")->delimiter(',')
+  sub->add_option("--scenes", o->sources, "scene sources: synthetic, forest, forest-line (default synthetic, forest)")->delimiter(',')
       ->capture_default_str();
-  sub->add_option("--tests", o->tests, "tests to run: timing, budget, conservativeness (default all)")
+  sub->add_option("--tests", o->tests, "tests to run: timing, budget, conservativeness, far (default the first three)")
       ->delimiter(',')
       ->capture_default_str();
   sub->add_option("--scenes-count", o->scenes_count,
@@ -214,6 +266,12 @@ void add_check_command(CLI::App& app, const std::string& command_line) {
       ->capture_default_str();
   sub->add_option("--timing-trajectories", o->timing_trajectories, "timing: trajectories per scene")
       ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  sub->add_option("--far-scenes", o->far_scenes, "far: forest-line frames (54 = all of issue 12's)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--far-trajectories", o->far_trajectories, "far: trajectories per frame")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_option("--no-return", o->no_return, "pixels without return: free (sky) | occupied (dropout)")
       ->capture_default_str();

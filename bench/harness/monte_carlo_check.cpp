@@ -27,12 +27,13 @@ namespace {
 }
 
 // derive_seed tags, so that no two streams collide.
-constexpr std::uint64_t kTagSource[2] = {0x5359'4e54ULL /*synthetic*/, 0x464f'5245ULL /*forest*/};
+constexpr std::uint64_t kTagSource[3] = {0x5359'4e54ULL /*synthetic*/, 0x464f'5245ULL /*forest*/,
+                                         0x464c'494eULL /*forest-line*/};
 enum Tag : std::uint64_t {
   kImage = 1, kForest = 2, kPose = 3, kFrameNoise = 4,
   kTiming = 11, kBudget = 12, kConservativeness = 13, kPlannerSeed = 14,
 };
-std::uint64_t source_tag(CheckSceneSource s) { return kTagSource[s == CheckSceneSource::kForest ? 1 : 0]; }
+std::uint64_t source_tag(CheckSceneSource s) { return kTagSource[static_cast<int>(s)]; }
 
 using Clock = std::chrono::steady_clock;
 
@@ -42,13 +43,18 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 }  // namespace
 
 const char* to_string(CheckSceneSource s) {
-  return s == CheckSceneSource::kForest ? "forest" : "synthetic";
+  switch (s) {
+    case CheckSceneSource::kForest: return "forest";
+    case CheckSceneSource::kForestLine: return "forest-line";
+    default: return "synthetic";
+  }
 }
 
 CheckSceneSource check_scene_source_from_string(const std::string& name) {
   if (name == "synthetic") return CheckSceneSource::kSynthetic;
   if (name == "forest") return CheckSceneSource::kForest;
-  throw std::invalid_argument("scene source must be synthetic or forest, got '" + name + "'");
+  if (name == "forest-line") return CheckSceneSource::kForestLine;
+  throw std::invalid_argument("scene source must be synthetic, forest or forest-line, got '" + name + "'");
 }
 
 // ---------------------------------------------------------------------------
@@ -118,6 +124,23 @@ void MonteCarloCheckConfig::validate() const {
     bad("MonteCarloCheckConfig.conservativeness_trajectories", conservativeness_trajectories);
   if (!(brute_force_spacing > 0.0 && brute_force_spacing <= 0.1))
     bad("MonteCarloCheckConfig.brute_force_spacing", brute_force_spacing);
+}
+
+MonteCarloCheckConfig far_check_config(const std::string& setting, int scenes, int trajectories) {
+  if (setting != "A" && setting != "B")
+    throw std::invalid_argument("far_check_config: setting must be A or B, got '" + setting + "'");
+  MonteCarloCheckConfig c;
+  c.scenes = scenes;
+  c.conservativeness_trajectories = trajectories;
+  c.trajectories.endpoints = EndpointRanges{1.5, 4.0, 1.5, 3.0};
+  c.trajectories.fov_margin = 0.0;
+  c.max_pyramids = {1, 2, 4, 8, 16, -1};
+  c.pyramid_time_budgets_s = {1.81e-3, 5e-3};
+  c.collision.min_check_distance = 1.0;
+  c.collision.planning_radius = setting == "A" ? 0.6 : 0.46;
+  c.collision.fov_clearance = setting == "A" ? 0.0 : 0.26;
+  c.validate();
+  return c;
 }
 
 // ---------------------------------------------------------------------------
@@ -387,6 +410,28 @@ CheckScene make_check_scene(CheckSceneSource source, const MonteCarloCheckConfig
     out.depth = make_synthetic_image(config.intrinsics, config.synthetic, rng);
     return out;
   }
+  if (source == CheckSceneSource::kForestLine) {
+    constexpr int kPoses = 6;
+    constexpr double kDensities[3] = {0.05, 0.1, 0.2};
+    const int i = index % 54;
+    ForestSpec spec = ForestSpec::preset("medium");
+    spec.density = kDensities[i / 18];
+    out.forest_seed = static_cast<std::uint64_t>(1 + (i / kPoses) % 3);
+    const Forest forest = generate_forest(spec, out.forest_seed);
+    const double s = static_cast<double>(i % kPoses) / (kPoses - 1);
+    Eigen::Vector3d p_WB = forest.mission.start + s * (forest.mission.goal - forest.mission.start);
+    p_WB.z() = forest.geometry.ground.height(p_WB.x(), p_WB.y()) + 1.0;
+    const EmbreeDevice device;
+    const EmbreeScene scene(forest.geometry, device);
+    DepthCameraSpec cam_spec;
+    cam_spec.intrinsics = config.intrinsics;
+    DepthCamera camera(cam_spec);
+    Eigen::Isometry3d X_WB = Eigen::Isometry3d::Identity();
+    X_WB.translation() = p_WB;
+    out.depth = camera.render(scene, X_WB, 0);
+    out.X_WC = camera.camera_pose(X_WB);
+    return out;
+  }
   const ForestSpec spec = ForestSpec::preset(config.forest.preset);
   out.forest_seed = derive_seed({config.seed, tag, idx, kForest});
   const GroundTruth truth(generate_forest(spec, out.forest_seed).geometry);
@@ -558,6 +603,15 @@ ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, 
     cr.max_pyramids = cap;
     r.caps.push_back(cr);
   }
+  for (double budget : config.pyramid_time_budgets_s) {
+    CollisionCheckerConfig c = base;
+    c.max_pyramids = -1;
+    c.pyramid_time_budget_s = budget;
+    checkers.emplace_back(c);
+    ConservativenessCapResult cr;
+    cr.pyramid_time_budget_s = budget;
+    r.caps.push_back(cr);
+  }
   auto tally = [](ConservativenessTally& t, bool truly_free, bool called_free) {
     if (truly_free) ++t.truly_free;
     if (!called_free && truly_free) ++t.free_called_collision;
@@ -591,6 +645,20 @@ ConservativenessCheckResult run_conservativeness_check(CheckSceneSource source, 
           r.false_free_examples.push_back({i, static_cast<long>(j), cr.max_pyramids});
       }
       cr.pyramids.push_back(checker.stats().pyramids_built);
+      const std::vector<Pyramid>& made = checker.pyramids();
+      for (std::size_t a = 1; a < made.size(); ++a) {
+        const Pyramid& P = made[a];
+        const double area = static_cast<double>(P.right - P.left) * (P.bottom - P.top);
+        for (std::size_t b = 0; b < a; ++b) {
+          const Pyramid& Q = made[b];
+          const double w = std::min(P.right, Q.right) - std::max(P.left, Q.left);
+          const double h = std::min(P.bottom, Q.bottom) - std::max(P.top, Q.top);
+          if (Q.depth >= P.depth && w > 0 && h > 0 && w * h >= 0.95 * area) {
+            ++cr.near_duplicates;
+            break;
+          }
+        }
+      }
     }
   }
   return r;
@@ -618,9 +686,11 @@ nlohmann::json to_json(const ConservativenessCheckResult& r) {
     false_free += c.points.false_free;
     false_free_occ += c.occlusion.false_free;
     caps.push_back({{"max_pyramids", c.max_pyramids},
+                    {"pyramid_time_budget_s", c.pyramid_time_budget_s},
                     {"trajectories", c.trajectories},
                     {"called_free", c.called_free},
                     {"pyramids_per_scene", to_json(sample_stats(c.pyramids))},
+                    {"near_duplicate_pyramids", c.near_duplicates},
                     {"points", to_json(c.points)},
                     {"occlusion", to_json(c.occlusion)}});
   }
@@ -655,7 +725,8 @@ nlohmann::json to_json(const MonteCarloCheckConfig& c) {
         {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free" : "occupied"},
         {"pixel_buffer", cc.pixel_buffer},
         {"fov_clearance", cc.fov_clearance},
-        {"max_steps", cc.max_steps}}},
+        {"max_steps", cc.max_steps},
+        {"near_duplicate_share", cc.near_duplicate_share}}},
       {"trajectories",
        {{"v_lateral", d.v_lateral}, {"v_forward_max", d.v_forward_max}, {"a_lateral_on_y_C", d.a_lateral},
         {"fov_margin", d.fov_margin}, {"d_min", d.endpoints.d_min}, {"d_max", d.endpoints.d_max},
@@ -676,6 +747,7 @@ nlohmann::json to_json(const MonteCarloCheckConfig& c) {
        {{"f_min", c.input_limits.f_min}, {"f_max", c.input_limits.f_max}, {"w_max", c.input_limits.w_max},
         {"min_section_time", c.input_limits.min_section_time}}},
       {"max_pyramids", c.max_pyramids},
+      {"pyramid_time_budgets_s", c.pyramid_time_budgets_s},
       {"conservativeness_trajectories", c.conservativeness_trajectories},
       {"brute_force_spacing", c.brute_force_spacing},
   };
@@ -697,7 +769,26 @@ nlohmann::json check_reference(const std::string& test) {
             {"note",
              "given as the share of free trajectories called in collision; the original Benchmarker computes "
              "incorrect / (incorrect + correct in collision), our share_of_called_collision_truly_free"}};
-  throw std::invalid_argument("check_reference: unknown test '" + test + "' (timing, budget, conservativeness)");
+  if (test == "far") {
+    // Issue 12's table: verdicts free/free, unsafe miss, conservative,
+    // collide/collide against occlusion-aware brute force, 54 forest-line
+    // frames x 300 trajectories.
+    auto row = [](const char* setting, int cap, long ff, long miss, long cons, long cc, double far, double pyr) {
+      return nlohmann::json{{"setting", setting}, {"max_pyramids", cap}, {"free_free", ff}, {"unsafe_miss", miss},
+                            {"conservative", cons}, {"collide_collide", cc}, {"far", far},
+                            {"pyramids_per_frame", pyr}};
+    };
+    return {{"source", "the original RAPPIDS code and this checker before issue 12, same images and trajectories"},
+            {"original",
+             {row("A", -1, 3796, 6, 1215, 11183, 0.243, 35), row("A", 8, 2960, 3, 2051, 11186, 0.409, 7.3),
+              row("B", -1, 1662, 15, 813, 13710, 0.329, 20), row("B", 8, 1434, 13, 1041, 13712, 0.421, 7.3)}},
+            {"before_issue_12",
+             {row("A", -1, 3708, 0, 1303, 11189, 0.260, 154), row("A", 8, 1102, 0, 3909, 11189, 0.780, 7.4),
+              row("B", -1, 1540, 0, 935, 13725, 0.378, 70), row("B", 8, 537, 0, 1938, 13725, 0.783, 7.7)}},
+            {"original_far_setting_A_caps_1_to_32", "0.77 -> 0.24"},
+            {"timing_ns_per_trajectory_forest_A_1.81ms_budget", {{"original", "632-671"}, {"before_issue_12", "251-269"}}}};
+  }
+  throw std::invalid_argument("check_reference: unknown test '" + test + "' (timing, budget, conservativeness, far)");
 }
 
 }  // namespace rappids

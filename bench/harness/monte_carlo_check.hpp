@@ -25,6 +25,12 @@
 //              inside generate_forest(ForestSpec::preset(preset), seed):
 //              body 1 m above the ground, looking along +x, at a point with
 //              at least `min_clearance` of ground-truth clearance.
+//   forest-line  the frames of `rappids-bench render --line 6 --noise off`
+//              (issue 12's images): the medium family at densities 0.05, 0.1
+//              and 0.2 with scene seeds 1, 2, 3, six poses each evenly from
+//              start to goal, 1 m above the ground, yaw 0: 54 frames (scene
+//              i: density i / 18, seed 1 + (i / 6) % 3, pose i % 6; indices
+//              past 53 wrap). Independent of config.seed and config.forest.
 // Scene i of a source depends only on (seed, source, i); its initial state
 // and trajectories on (seed, source, i, test). Everything runs on the
 // calling thread.
@@ -46,10 +52,10 @@
 
 namespace rappids {
 
-enum class CheckSceneSource { kSynthetic, kForest };
-/// "synthetic" / "forest".
+enum class CheckSceneSource { kSynthetic, kForest, kForestLine };
+/// "synthetic" / "forest" / "forest-line".
 const char* to_string(CheckSceneSource s);
-/// Parses "synthetic" / "forest"; throws std::invalid_argument otherwise.
+/// Parses "synthetic" / "forest" / "forest-line"; throws std::invalid_argument otherwise.
 CheckSceneSource check_scene_source_from_string(const std::string& name);
 
 /// The original benchmark's synthetic obstacles (see the file comment).
@@ -185,6 +191,9 @@ struct MonteCarloCheckConfig {
 
   // conservativeness
   std::vector<int> max_pyramids{1, 2, 5, 10, 15, 25, -1};  ///< caps; -1 = unlimited
+  /// Per-frame pyramid time budgets [s], each one more row (no cap) after
+  /// the caps; results then depend on timing.
+  std::vector<double> pyramid_time_budgets_s{};
   int conservativeness_trajectories = 1000;  ///< trajectories per scene
   double brute_force_spacing = 0.01;         ///< [m] path spacing of the brute-force samples
 
@@ -195,6 +204,16 @@ struct MonteCarloCheckConfig {
   /// n values from lo to hi, geometrically spaced (n >= 2), or {lo} for n = 1.
   static std::vector<double> log_spaced(double lo, double hi, int n);
 };
+
+/// Issue 12's false-alarm study, setting "A" (planning radius 0.6 m, min
+/// check distance 1 m, no FOV clearance) or "B" (0.46 m, 1 m, FOV clearance
+/// 0.26 m): forest-line frames (`scenes`, default all 54), 300 trajectories
+/// each with v0 = (U(-1,1), U(-1,1), U(0,4)) m/s, a0 = (0, -U(-5,5), 0)
+/// m/s^2, ending at rest at a uniform pixel of the whole image at depth
+/// U(1.5, 4) m after T ~ U(1.5, 3) s; caps 1, 2, 4, 8, 16, unlimited and
+/// pyramid time budgets 1.81 and 5 ms. Throws std::invalid_argument for
+/// another setting.
+MonteCarloCheckConfig far_check_config(const std::string& setting, int scenes = 54, int trajectories = 300);
 
 /// Summary of a sample of numbers (median: the upper median, as the original).
 struct SampleStats {
@@ -249,11 +268,15 @@ struct ConservativenessTally {
 
 struct ConservativenessCapResult {
   int max_pyramids = -1;
+  double pyramid_time_budget_s = -1.0;  ///< -1: none
   long trajectories = 0;
   long called_free = 0;
   ConservativenessTally points;     ///< truly free = in FOV and clear of observed points
   ConservativenessTally occlusion;  ///< truly free = in FOV and clear of observed points and occluded space
   std::vector<double> pyramids;     ///< per scene
+  /// Pyramids whose rectangle lies at least 95 % inside an earlier one of the
+  /// same frame with a base at least as deep (near duplicates), all scenes.
+  long near_duplicates = 0;
 };
 struct ConservativenessCheckResult {
   CheckSceneSource source = CheckSceneSource::kSynthetic;
@@ -273,7 +296,9 @@ nlohmann::json to_json(const MonteCarloCheckConfig& c);
 
 /// Reference figures of the ORIGINAL RAPPIDS code on this machine type (one
 /// core, its synthetic images at 640x480) for "timing", "budget" or
-/// "conservativeness"; throws std::invalid_argument for another name.
+/// "conservativeness", and for "far" its verdicts on issue 12's forest-line
+/// images (settings A and B, caps unlimited and 8, and this checker's before
+/// the change); throws std::invalid_argument for another name.
 nlohmann::json check_reference(const std::string& test);
 
 }  // namespace rappids

@@ -26,6 +26,14 @@
 //     (mean), collision_checks = candidates that reached the collision check.
 //   BM_PlanFrameEager: the same, but every candidate's trajectory is built
 //     before its cost is computed (as in the original code).
+//   BM_ForestFalseAlarms/<setting 0 = A, 1 = B>/<frames>: issue 12's
+//     false-alarm study (far_check_config: forest-line frames, 300
+//     trajectories each, occlusion-aware brute-force truth), one iteration:
+//     far_cap<N> / far_inf / far_1.81ms / far_5ms = conservative / truly
+//     free per cap or budget, unsafe = trajectories called free that are not
+//     (all caps and budgets), pyr_cap8 / pyr_inf = pyramids per frame, and
+//     the original code's figures from the issue (orig_far_cap8,
+//     orig_far_inf, orig_pyr_inf; all 54 frames).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -33,6 +41,7 @@
 #include <cmath>
 #include <vector>
 
+#include "bench/harness/monte_carlo_check.hpp"
 #include "bench/micro/nightly_kernels.hpp"
 #include "planners/collision_checker.hpp"
 #include "planners/depth_monotonic.hpp"
@@ -195,6 +204,30 @@ BENCHMARK(BM_PlanFrame)
     ->Args({10000, 0})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_PlanFrameEager)->Args({1900, 1})->Args({5100, 1})->Args({9700, 1})->Unit(benchmark::kMillisecond);
+
+void BM_ForestFalseAlarms(benchmark::State& state) {
+  const bool a = state.range(0) == 0;
+  const MonteCarloCheckConfig cfg = far_check_config(a ? "A" : "B", static_cast<int>(state.range(1)));
+  ConservativenessCheckResult r;
+  for (auto _ : state) r = run_conservativeness_check(CheckSceneSource::kForestLine, cfg);
+  long unsafe = 0;
+  for (const ConservativenessCapResult& c : r.caps) {
+    unsafe += c.occlusion.false_free;
+    double pyr = 0;
+    for (double p : c.pyramids) pyr += p;
+    pyr /= static_cast<double>(std::max<std::size_t>(1, c.pyramids.size()));
+    std::string name = c.pyramid_time_budget_s > 0 ? (c.pyramid_time_budget_s < 2e-3 ? "1.81ms" : "5ms")
+                       : c.max_pyramids < 0        ? "inf"
+                                                   : "cap" + std::to_string(c.max_pyramids);
+    state.counters["far_" + name] = c.occlusion.share_of_free_called_collision();
+    if (name == "cap8" || name == "inf") state.counters["pyr_" + name] = pyr;
+  }
+  state.counters["unsafe"] = static_cast<double>(unsafe);
+  state.counters["orig_far_cap8"] = a ? 0.409 : 0.421;
+  state.counters["orig_far_inf"] = a ? 0.243 : 0.329;
+  state.counters["orig_pyr_inf"] = a ? 35 : 20;
+}
+BENCHMARK(BM_ForestFalseAlarms)->Args({0, 18})->Args({1, 18})->Iterations(1)->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace rappids

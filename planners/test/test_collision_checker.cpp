@@ -2,6 +2,7 @@
 // answers (each premise is confirmed by brute force).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "planners/collision_checker.hpp"
@@ -171,6 +172,71 @@ TEST(CollisionChecker, PyramidsPersistWithinAFrameAndCapsApply) {
   capped.reset(img, K);
   EXPECT_TRUE(capped.is_collision_free(right));
   EXPECT_FALSE(capped.is_collision_free(left));  // would need another pyramid
+}
+
+// The store keeps every pyramid a lookup should find: many pyramids over
+// the same image cells (points at increasing depths beside thin trunks; the
+// old store listed at most 16 per 16x16 px cell), then every point inside
+// any stored pyramid (pixel_buffer in, shallower than its base) is found, in
+// a pyramid that contains it. And a second pass over the same trajectories,
+// with no new pyramids, calls at least as many free (up to the few that a
+// lookup can route through another pyramid).
+TEST(CollisionChecker, StoreFindsEveryPyramid) {
+  const PinholeIntrinsics K;
+  DepthImage img(K.width, K.height);
+  std::fill(img.mm.begin(), img.mm.end(), to_mm(9.5));
+  Rng rng(5);
+  // Single-pixel obstacles at all depths and a small radius: many small
+  // pyramids, at all depths.
+  for (int k = 0; k < 600; ++k) {
+    const int c = static_cast<int>(rng.below(K.width)), r = static_cast<int>(rng.below(K.height));
+    testing::paint_box(img, c, r, c + 1, r + 1, rng.uniform(1.3, 9.0));
+  }
+  CollisionCheckerConfig cfg;
+  cfg.planning_radius = 0.1;
+  PyramidCollisionChecker cc(cfg);
+  cc.reset(img, K);
+  for (int k = 0; k < 4000; ++k)
+    cc.find_or_inflate(K.back_project(rng.uniform(0, K.width), rng.uniform(0, K.height), rng.uniform(1.0, 9.0)));
+  const auto& all = cc.pyramids();
+  ASSERT_GT(all.size(), 40u);
+  int most = 0;  // pyramids over one pixel, at most
+  for (int v = 8; v < K.height; v += 16)
+    for (int u = 8; u < K.width; u += 16) {
+      int n = 0;
+      for (const Pyramid& P : all) n += P.contains_pixel(u, v, 0.0, cfg.pixel_buffer) ? 1 : 0;
+      most = std::max(most, n);
+    }
+  EXPECT_GT(most, 16);  // more than the old per-cell list held
+  cc.set_inflation_enabled(false);
+  long queries = 0;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Pyramid P = all[i];
+    for (int k = 0; k < 20; ++k) {
+      const double u = rng.uniform(P.left + cfg.pixel_buffer + 1e-6, P.right - cfg.pixel_buffer - 1e-6);
+      const double v = rng.uniform(P.top + cfg.pixel_buffer + 1e-6, P.bottom - cfg.pixel_buffer - 1e-6);
+      const Eigen::Vector3d p = K.back_project(u, v, rng.uniform(0.5, P.depth));
+      const Pyramid* found = cc.find_pyramid(p);
+      ASSERT_NE(found, nullptr) << "pyramid " << i << " holds the point but is not found";
+      EXPECT_TRUE(found->contains_pixel(u, v, p.z(), cfg.pixel_buffer));
+      ++queries;
+    }
+  }
+  EXPECT_GT(queries, 800);
+
+  cc.reset(img, K);
+  std::vector<Trajectory> trajs;
+  for (int k = 0; k < 2000; ++k)
+    trajs.emplace_back(Eigen::Vector3d::Zero(), Eigen::Vector3d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 4)),
+                       Eigen::Vector3d::Zero(),
+                       K.back_project(rng.uniform(0, K.width), rng.uniform(0, K.height), rng.uniform(1.5, 4.0)),
+                       rng.uniform(1.5, 3.0));
+  int first = 0, second = 0;
+  for (const Trajectory& t : trajs) first += cc.is_collision_free(t) ? 1 : 0;
+  cc.set_inflation_enabled(false);
+  for (const Trajectory& t : trajs) second += cc.is_collision_free(t) ? 1 : 0;
+  EXPECT_GT(first, 200);
+  EXPECT_GE(second, first - first / 100);
 }
 
 TEST(CollisionChecker, RejectsTrajectoriesNotStartingAtTheOrigin) {

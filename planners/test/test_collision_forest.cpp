@@ -150,6 +150,8 @@ struct Case {
   double max_range = 10.0;   ///< sensor range [m]
   int zero_blocks = 0;       ///< 4x4 pixel blocks set to 0 (no return) after rendering
   double row_max = 1.05;     ///< end points at image rows in [-0.05, row_max] x height
+  double trunk_radius_max = 0.0;  ///< > 0: trunk radii U(trunk_radius_max / 2, trunk_radius_max) [m]
+  bool corners = false;      ///< end points in the four corner squares (a fifth of each side)
 };
 
 constexpr double kPointTol = 1e-3;  // [m] sampling tolerance against observed points
@@ -165,7 +167,9 @@ void run_case(const Case& cs, Stats& st) {
   PyramidCollisionChecker checker(cs.cfg);
   for (int f = 0; f < cs.forests; ++f) {
     const std::uint64_t forest_seed = derive_seed({cs.seed, static_cast<std::uint64_t>(f)});
-    const GroundTruth truth(generate_forest(ForestSpec::preset(cs.preset), forest_seed).geometry);
+    ForestSpec spec = ForestSpec::preset(cs.preset);
+    if (cs.trunk_radius_max > 0.0) spec.trunk_radius = {cs.trunk_radius_max / 2, cs.trunk_radius_max};
+    const GroundTruth truth(generate_forest(spec, forest_seed).geometry);
     const EmbreeScene scene(truth.geometry(), device);
     Rng rng(derive_seed({cs.seed, static_cast<std::uint64_t>(f), 77}));
     for (int pose = 0; pose < cs.poses; ++pose) {
@@ -208,8 +212,14 @@ void run_case(const Case& cs, Stats& st) {
         const Eigen::Vector3d v0(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(0, 4));
         const Eigen::Vector3d a0(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-1, 1));
         for (int k = 0; k < cs.per_state; ++k) {
-          const Eigen::Vector3d pT = K.back_project(rng.uniform(-0.05, 1.05) * K.width,
-                                                    rng.uniform(-0.05, cs.row_max) * K.height, rng.uniform(1.0, 5.0));
+          double su = rng.uniform(-0.05, 1.05), sv = rng.uniform(-0.05, cs.row_max);
+          if (cs.corners) {  // a corner square: [-0.05, 0.2) or (0.8, 1.05] on both axes
+            su = rng.uniform(-0.05, 0.2);
+            sv = rng.uniform(-0.05, 0.2);
+            if (rng.uniform() < 0.5) su = 1.0 - su;
+            if (rng.uniform() < 0.5) sv = 1.0 - sv;
+          }
+          const Eigen::Vector3d pT = K.back_project(su * K.width, sv * K.height, rng.uniform(1.0, 5.0));
           const Trajectory traj(Eigen::Vector3d::Zero(), v0, a0, pT, rng.uniform(1.0, 3.0));
           ++st.trajectories;
           if (!checker.is_collision_free(traj)) continue;
@@ -301,6 +311,34 @@ TEST(CollisionForest, CalledFreeIsFreeSkyPolicy) {
   EXPECT_GE(st.trajectories, 10000);
   EXPECT_GT(st.called_free, st.trajectories / 20);      // the property is not vacuous
   EXPECT_GT(st.observed_samples, 10 * st.called_free);  // samples actually compared with the truth
+  EXPECT_LE(st.thin_geometry_samples, st.observed_samples / 1000);
+}
+
+// The largest-area inflation's hard cases: wide pyramids beside thin trunks
+// (3-6 cm radius, sparse forest), ground-plane images (camera pitched down
+// 25 degrees, the ground fills the lower image and every pyramid's bottom
+// face is set by it), and end points in the image corners (with and without
+// a FOV clearance), under the sky policy.
+TEST(CollisionForest, CalledFreeIsFreeHardCases) {
+  Stats st;
+  const double pitch = 25.0 * 3.14159265358979323846 / 180.0;
+  Case thin{"sparse", config(0.6, NoReturnPolicy::kFreeToMaxRange), 31, 3, 3, 4, 150};
+  thin.trunk_radius_max = 0.06;
+  run_case(thin, st);
+  Case ground{"medium", config(0.46, NoReturnPolicy::kFreeToMaxRange), 32, 3, 3, 4, 150, pitch, 20.0};
+  run_case(ground, st);
+  Case corners{"dense", config(0.6, NoReturnPolicy::kFreeToMaxRange), 33, 2, 3, 4, 150};
+  corners.corners = true;
+  run_case(corners, st);
+  CollisionCheckerConfig b = config(0.46, NoReturnPolicy::kFreeToMaxRange);
+  b.fov_clearance = 0.26;
+  Case corners_b{"medium", b, 34, 2, 3, 4, 150};
+  corners_b.corners = true;
+  run_case(corners_b, st);
+  report("hard cases", st);
+  EXPECT_GE(st.trajectories, 10000);
+  EXPECT_GT(st.called_free, st.trajectories / 20);
+  EXPECT_GT(st.observed_samples, 10 * st.called_free);
   EXPECT_LE(st.thin_geometry_samples, st.observed_samples / 1000);
 }
 

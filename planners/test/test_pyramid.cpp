@@ -135,6 +135,97 @@ TEST(PyramidInflater, RowObstacleShrinksTheRowEdge) {
   EXPECT_GE(pyramid_clearance(P, img, K, p.min_check_distance, p.radius, p.no_return), p.radius - 1e-9);
 }
 
+/// A flat ground `height` metres below the camera (camera level), sky above
+/// the horizon and beyond max_range: every pixel's depth is the z at which
+/// its centre ray meets the ground.
+DepthImage ground_plane(const PinholeIntrinsics& K, double height) {
+  DepthImage img(K.width, K.height);
+  for (int y = 0; y < K.height; ++y) {
+    const double b = (y + 0.5 - K.cy) / K.fy;
+    if (!(b > 0.0)) continue;
+    const double z = height / b;
+    if (z >= K.max_range) continue;
+    for (int x = 0; x < K.width; ++x) img.at(x, y) = to_mm(z);
+  }
+  return img;
+}
+
+long area(const Pyramid& P) { return static_cast<long>(P.right - P.left) * (P.bottom - P.top); }
+
+TEST(PyramidInflater, GroundPlaneKeepsTheWholeWidth) {
+  // The case: on a ground-plane image, a point at pixel (540, 100),
+  // 2 m deep. Choosing faces pixel by pixel gave [537, 640] x [0, 293]; the
+  // ground below is cleared by the bottom face alone, so the pyramid keeps
+  // the whole width.
+  const PinholeIntrinsics K;
+  const DepthImage img = ground_plane(K, 1.0);
+  for (const double radius : {0.6, 0.46}) {
+    InflationParams p;
+    p.radius = radius;
+    PyramidInflater inf(p);
+    inf.reset(img, K);
+    const Eigen::Vector3d pt = K.back_project(540.5, 100.5, 2.0);
+    Pyramid P;
+    ASSERT_TRUE(inf.inflate(pt, P));
+    EXPECT_EQ(P.left, 0);
+    EXPECT_EQ(P.right, K.width);
+    EXPECT_EQ(P.top, 0);
+    EXPECT_GT(P.bottom, 250);
+    EXPECT_GT(area(P), 160000);
+    EXPECT_GE(pyramid_clearance(P, img, K, p.min_check_distance, p.radius, p.no_return), p.radius - 1e-9);
+  }
+}
+
+TEST(PyramidInflater, WidePyramidBesideAThinTrunk) {
+  // Ground plane and a thin (8 cm) trunk right of the point: the trunk's
+  // pixels beside the point can only be cleared by the right face, the
+  // ground by the bottom face; the left face stays at the image border.
+  const PinholeIntrinsics K;
+  DepthImage img = ground_plane(K, 1.0);
+  testing::paint_strip(img, K, 420.0, 240.0, 3.14159265358979323846 / 2, 0.08, 2.3);
+  InflationParams p;
+  PyramidInflater inf(p);
+  inf.reset(img, K);
+  const Eigen::Vector3d pt = K.back_project(200.5, 150.5, 2.0);
+  Pyramid P;
+  ASSERT_TRUE(inf.inflate(pt, P));
+  EXPECT_EQ(P.left, 0);
+  EXPECT_EQ(P.top, 0);
+  EXPECT_LT(P.right, 420);
+  EXPECT_GT(P.right, 300);
+  EXPECT_GE(pyramid_clearance(P, img, K, p.min_check_distance, p.radius, p.no_return), p.radius - 1e-9);
+}
+
+TEST(PyramidInflater, CornerObstacleTakesTheCheaperFace) {
+  // A box up-right of the point: clearing it with the right face would cut
+  // the pyramid to a narrow column, with the top face to a short band; of
+  // the two the inflater keeps the larger, whatever the scan order meets
+  // first.
+  const PinholeIntrinsics K;
+  for (int trial = 0; trial < 2; ++trial) {
+    DepthImage img(K.width, K.height);
+    std::fill(img.mm.begin(), img.mm.end(), to_mm(9.0));
+    // trial 0: a wide low box (the top face should take it);
+    // trial 1: a tall narrow one far right (the right face should).
+    if (trial == 0) paint_box(img, 340, 0, 640, 60, 2.5);
+    else paint_box(img, 560, 0, 600, 200, 2.5);
+    InflationParams p;
+    PyramidInflater inf(p);
+    inf.reset(img, K);
+    const Eigen::Vector3d pt = K.back_project(300.5, 300.5, 2.0);
+    Pyramid P;
+    ASSERT_TRUE(inf.inflate(pt, P));
+    EXPECT_GE(pyramid_clearance(P, img, K, p.min_check_distance, p.radius, p.no_return), p.radius - 1e-9);
+    if (trial == 0) {
+      EXPECT_EQ(P.right, K.width);
+      EXPECT_GT(P.top, 60);
+    } else {
+      EXPECT_EQ(P.top, 0);
+      EXPECT_LT(P.right, 560);
+    }
+  }
+}
+
 // The guarantee, by brute force: over random images and points, every
 // inflated pyramid holds its point (buffer inside, base deeper) and keeps the
 // radius from every obstacle pixel's region beyond min_check_distance.

@@ -106,6 +106,18 @@ void EpisodeRecord::validate() const {
                                std::pair{"latency_cpu_s.mean", latency_cpu_s.mean}}) {
     require_nan_or_nonneg(where, name, x);
   }
+  if (cause != EndCause::kUnknown && end_of(cause) != end) {
+    bad(where, "cause", std::string(to_string(cause)), "must be a cause of end = " + std::string(to_string(end)));
+  }
+  const bool known = cause != EndCause::kUnknown;
+  if (collision.has_value() != (known && end == EpisodeEnd::kCollision)) {
+    bad(where, "collision", collision ? "present" : "absent", "must be present iff end = collision with a known cause");
+  }
+  if (timeout.has_value() != (known && end == EpisodeEnd::kTimeout)) {
+    bad(where, "timeout", timeout ? "present" : "absent", "must be present iff end = timeout with a known cause");
+  }
+  if (collision) collision->validate();
+  if (timeout) timeout->validate();
   for (std::size_t i = 0; i < frames.size(); ++i) {
     try {
       frames[i].validate();

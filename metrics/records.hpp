@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -16,12 +17,16 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "metrics/end_cause.hpp"
 #include "planners/candidate_status.hpp"  // StatusCounts, PlannerStageTimes (header-only)
 
 namespace rappids {
 
 /// Schema tag written into every episode JSON object and checked on reading.
-inline constexpr std::string_view kEpisodeSchema = "rappids-bench.episode.v1";
+/// v2 added the end cause and its evidence (cause, collision, timeout); v1
+/// records still read, with cause "unknown" (or "reached" / "error").
+inline constexpr std::string_view kEpisodeSchema = "rappids-bench.episode.v2";
+inline constexpr std::string_view kEpisodeSchemaV1 = "rappids-bench.episode.v1";
 
 /// How an episode ended.
 enum class EpisodeEnd {
@@ -84,6 +89,9 @@ struct EpisodeRecord {
   std::uint64_t episode_seed = 0;  ///< seed of the episode's noise streams
   EpisodeEnd end = EpisodeEnd::kError;
   std::string end_message;     ///< human-readable detail (error text, collision site)
+  EndCause cause = EndCause::kUnknown;  ///< why it ended (end_of(cause) == end unless unknown)
+  std::optional<CollisionEvidence> collision;  ///< iff end == kCollision and the cause is known
+  std::optional<TimeoutEvidence> timeout;      ///< iff end == kTimeout and the cause is known
   double end_time_s = kNaN;    ///< simulated time at the end [s]
   double time_to_goal_s = kNaN;  ///< [s]; finite iff end == kReached, else NaN
   double path_length_m = kNaN;   ///< length of the true path [m]
@@ -106,8 +114,9 @@ struct EpisodeRecord {
 
   /// Throws std::invalid_argument naming the field and value: variant and
   /// scene_set non-empty; time_to_goal_s finite and >= 0 iff reached, NaN
-  /// otherwise; counts and distances non-negative where defined; every frame
-  /// valid (the message names the frame index).
+  /// otherwise; counts and distances non-negative where defined; cause of
+  /// the end's family (or unknown) with its evidence as documented; every
+  /// frame valid (the message names the frame index).
   void validate() const;
 };
 

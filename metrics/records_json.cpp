@@ -73,6 +73,64 @@ Eigen::Vector3d get_vec3(const json& j, const std::string& where, const char* ke
   return out;
 }
 
+json collision_json(const CollisionEvidence& c) {
+  return json{{"surface", c.surface},
+              {"contact_W", vec3(c.contact_W)},
+              {"frame", c.frame ? json(*c.frame) : json(nullptr)},
+              {"since_plan_s", number(c.since_plan_s)},
+              {"pixel", json::array({number(c.pixel.x()), number(c.pixel.y())})},
+              {"depth_m", number(c.depth_m)},
+              {"outside_px", number(c.outside_px)},
+              {"image_depth_m", number(c.image_depth_m)},
+              {"planned_depth_m", number(c.planned_depth_m)},
+              {"plan_clearance_m", number(c.plan_clearance_m)},
+              {"certified_clearance_m", number(c.certified_clearance_m)},
+              {"tracking_error_m", number(c.tracking_error_m)},
+              {"tracking_margin_m", number(c.tracking_margin_m)},
+              {"oracle_free", c.oracle_free ? json(*c.oracle_free) : json(nullptr)},
+              {"ground_reason", std::string(to_string(c.ground_reason))}};
+}
+
+CollisionEvidence collision_from(const json& j, const std::string& where) {
+  CollisionEvidence c;
+  c.surface = get_string(j, where, "surface");
+  c.contact_W = get_vec3(j, where, "contact_W");
+  if (const json& f = field(j, where, "frame"); !f.is_null()) c.frame = get_u64(j, where, "frame");
+  c.since_plan_s = get_double(j, where, "since_plan_s");
+  const json& px = field(j, where, "pixel");
+  if (!px.is_array() || px.size() != 2) bad_field(where, "pixel", "must be an array of 2 numbers, got " + px.dump());
+  c.pixel = Eigen::Vector2d(read_double(px[0], where, "pixel"), read_double(px[1], where, "pixel"));
+  c.depth_m = get_double(j, where, "depth_m");
+  c.outside_px = get_double(j, where, "outside_px");
+  c.image_depth_m = get_double(j, where, "image_depth_m");
+  c.planned_depth_m = get_double(j, where, "planned_depth_m");
+  c.plan_clearance_m = get_double(j, where, "plan_clearance_m");
+  c.certified_clearance_m = get_double(j, where, "certified_clearance_m");
+  c.tracking_error_m = get_double(j, where, "tracking_error_m");
+  c.tracking_margin_m = get_double(j, where, "tracking_margin_m");
+  if (const json& o = field(j, where, "oracle_free"); !o.is_null()) c.oracle_free = get_bool(j, where, "oracle_free");
+  try {
+    c.ground_reason = ground_reason_from_string(get_string(j, where, "ground_reason"));
+  } catch (const std::invalid_argument& e) {
+    bad_field(where, "ground_reason", e.what());
+  }
+  return c;
+}
+
+json timeout_json(const TimeoutEvidence& t) {
+  return json{{"window_s", number(t.window_s)},
+              {"progress_m", number(t.progress_m)},
+              {"found_share", number(t.found_share)}};
+}
+
+TimeoutEvidence timeout_from(const json& j, const std::string& where) {
+  TimeoutEvidence t;
+  t.window_s = get_double(j, where, "window_s");
+  t.progress_m = get_double(j, where, "progress_m");
+  t.found_share = get_double(j, where, "found_share");
+  return t;
+}
+
 json status_json(const StatusCounts& s) {
   json j = json::object();
   for (const CandidateStatus c : kAllCandidateStatuses) j[std::string(to_string(c))] = s[c];
@@ -168,6 +226,9 @@ nlohmann::json to_json(const EpisodeRecord& e, FramesInJson frames) {
          {"episode_seed", e.episode_seed},
          {"end", std::string(to_string(e.end))},
          {"end_message", e.end_message},
+         {"cause", std::string(to_string(e.cause))},
+         {"collision", e.collision ? collision_json(*e.collision) : json(nullptr)},
+         {"timeout", e.timeout ? timeout_json(*e.timeout) : json(nullptr)},
          {"end_time_s", number(e.end_time_s)},
          {"time_to_goal_s", number(e.time_to_goal_s)},
          {"path_length_m", number(e.path_length_m)},
@@ -199,8 +260,11 @@ nlohmann::json to_json(const EpisodeRecord& e, FramesInJson frames) {
 EpisodeRecord episode_from_json(const nlohmann::json& j) {
   const std::string where = "EpisodeRecord";
   const std::string schema = get_string(j, where, "schema");
-  if (schema != kEpisodeSchema) {
-    bad_field(where, "schema", "is '" + schema + "', expected '" + std::string(kEpisodeSchema) + "'");
+  const bool v1 = schema == kEpisodeSchemaV1;
+  if (schema != kEpisodeSchema && !v1) {
+    bad_field(where, "schema",
+              "is '" + schema + "', expected '" + std::string(kEpisodeSchema) + "' (or '" +
+                  std::string(kEpisodeSchemaV1) + "')");
   }
   EpisodeRecord e;
   e.suite = get_string(j, where, "suite");
@@ -211,6 +275,19 @@ EpisodeRecord episode_from_json(const nlohmann::json& j) {
   e.episode_seed = get_u64(j, where, "episode_seed");
   e.end = episode_end_from_string(get_string(j, where, "end"));
   e.end_message = get_string(j, where, "end_message");
+  if (v1) {  // before causes: only the trivial ones are known
+    e.cause = e.end == EpisodeEnd::kReached ? EndCause::kReached
+              : e.end == EpisodeEnd::kError ? EndCause::kError
+                                            : EndCause::kUnknown;
+  } else {
+    try {
+      e.cause = end_cause_from_string(get_string(j, where, "cause"));
+    } catch (const std::invalid_argument& ex) {
+      bad_field(where, "cause", ex.what());
+    }
+    if (const json& c = field(j, where, "collision"); !c.is_null()) e.collision = collision_from(c, where + ".collision");
+    if (const json& t = field(j, where, "timeout"); !t.is_null()) e.timeout = timeout_from(t, where + ".timeout");
+  }
   e.end_time_s = get_double(j, where, "end_time_s");
   e.time_to_goal_s = get_double(j, where, "time_to_goal_s");
   e.path_length_m = get_double(j, where, "path_length_m");

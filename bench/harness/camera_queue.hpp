@@ -7,6 +7,9 @@
 #include <optional>
 #include <utility>
 
+#include <Eigen/Geometry>
+
+#include "bench/sim/rigid_body.hpp"
 #include "scenes/camera_model.hpp"
 
 namespace rappids {
@@ -16,6 +19,12 @@ struct QueuedImage {
   double ready_t_s = 0;   ///< when the planner may have it [s]
   std::uint64_t frame_index = 0;
   DepthImage image;
+  /// The state the planner plans from: the estimate at the render instant,
+  /// and the planner's initial acceleration then [m/s^2].
+  RigidBodyState estimate;
+  Eigen::Vector3d a0_W = Eigen::Vector3d::Zero();
+  /// The true camera pose the image was rendered at.
+  Eigen::Isometry3d X_WC_render = Eigen::Isometry3d::Identity();
 };
 
 class CameraQueue {

@@ -20,6 +20,9 @@ struct EndDecision {
   double t_s = 0;
   std::string message;
   std::optional<Contact> contact;  ///< iff end == kCollision
+  /// Known here for reached and diverged; collisions and timeouts are
+  /// classified by EndCauseClassifier (unknown until then).
+  EndCause cause = EndCause::kUnknown;
 };
 
 class EndConditions {
@@ -29,7 +32,9 @@ class EndConditions {
 
   /// After a physics substep: the state is non-finite, flipped (body z
   /// pointing down), beyond the mission area plus bounds_margin_m, more than
-  /// 1 m below or bounds_margin_m above the mission's ground.
+  /// 1 m below or bounds_margin_m above the mission's ground; the cause
+  /// (non-finite, flipped, out-of-bounds-x/y, below-ground, above-ceiling)
+  /// and the message "<cause>: <value against the bound>".
   std::optional<EndDecision> diverged(const RigidBodyState& x, double t) const;
   /// After a physics substep from p_prev (at t_prev) to x (at t): the
   /// physical radius touched a surface on the way (exact contact time).

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "bench/harness/camera_queue.hpp"
+#include "bench/harness/end_cause_classifier.hpp"
 #include "bench/harness/end_conditions.hpp"
 #include "bench/harness/episode_metrics.hpp"
 #include "bench/harness/thread_clock.hpp"
@@ -62,7 +63,8 @@ class EpisodeLoop {
         yaw_policy_(config.yaw, goal_W_), camera_(config.camera),
         vehicle_(config.vehicle, derive_seed({id.episode_seed, 1}), initial_state(world, config)),
         metrics_(world.truth, 1.0 / config.settings.control_rate_hz, config.settings.record_frames),
-        ends_(world, config.settings), seed_(id.episode_seed), measure_(options.measure_stage_times) {
+        ends_(world, config.settings), causes_(world, config), seed_(id.episode_seed),
+        measure_(options.measure_stage_times) {
     if (!options.scripted_W) {
       planner_ = std::make_unique<Planner>(config.planner, registry);
       tail_utility_ = registry.make_utility(config.planner.utility, config.planner.utility_params);
@@ -70,6 +72,7 @@ class EpisodeLoop {
       tracked_ = TrackedTrajectory{*options.scripted_W, 0.0, Eigen::Vector3d::Zero(), std::nullopt};
     }
     observers_.push_back(&metrics_);
+    observers_.push_back(&causes_);
     observers_.insert(observers_.end(), options.observers.begin(), options.observers.end());
     hold_W_ = vehicle_.truth().p_W;
     rec_.suite = id.suite;
@@ -88,6 +91,7 @@ class EpisodeLoop {
     std::optional<EndDecision> end;
     for (long k = 0; k <= steps && !end; ++k) {
       const double t = static_cast<double>(k) * dt_c;
+      vehicle_.sense();  // the estimate of this instant, for the camera's frame and the controller alike
       if (t + 1e-9 >= next_frame_t) {
         next_frame_t += frame_period;
         render(t);
@@ -117,7 +121,8 @@ class EpisodeLoop {
     for (EpisodeObserver* o : observers_) (o->*method)(e);
   }
 
-  /// 1. Camera: render at the true pose; the image waits out its latency.
+  /// 1. Camera: render at the true pose; the image waits out its latency
+  /// with the state estimate of this instant, which the planner plans from.
   void render(double t) {
     const StageTimer timer(sink(&EpisodeStageTimes::render_s));
     if (measure_) ++stages_.frames;
@@ -125,6 +130,9 @@ class EpisodeLoop {
     q.taken_t_s = t;
     q.ready_t_s = t + set_.camera_latency_s;
     q.frame_index = frames_rendered_;
+    q.estimate = vehicle_.estimate();
+    q.a0_W = vehicle_.planner_a0();
+    q.X_WC_render = camera_.camera_pose(pose_of(vehicle_.truth()));
     camera_.render(world_.scene, pose_of(vehicle_.truth()),
                    derive_seed({seed_, purpose(SeedPurpose::kDepthNoise), frames_rendered_}), q.image);
     camera_queue_.push(std::move(q));
@@ -138,7 +146,7 @@ class EpisodeLoop {
       if (measure_) ++stages_.control_steps;
       vehicle_.step_control(ref, t);
     }
-    notify(&EpisodeObserver::on_control, ControlEvent{t, ref, vehicle_.truth()});
+    notify(&EpisodeObserver::on_control, ControlEvent{t, ref, vehicle_.truth(), vehicle_.estimate()});
   }
 
   /// 4. Physics in substeps, with the end checks after every one.
@@ -186,14 +194,15 @@ class EpisodeLoop {
     return tracked_ && t - tracked_->t0_s < tracked_->body_W.duration();
   }
 
-  /// 2. A depth frame is ready: plan (unless near the goal or scripted),
-  /// then tell the observers (the metrics keep the frame record).
+  /// 2. A depth frame is ready: plan from the state at the image's time
+  /// (unless near the goal or scripted), then tell the observers (the
+  /// metrics keep the frame record). With zero camera latency that is now.
   void frame(double t, const QueuedImage& img) {
     const StageTimer timer(sink(&EpisodeStageTimes::plan_s));
     FrameRecord fr;
     fr.t_s = t;
     const RigidBodyState& truth = vehicle_.truth();
-    const RigidBodyState& est = vehicle_.estimate();
+    const RigidBodyState& est = img.estimate;
     fr.p_WB_true = truth.p_W;
     fr.v_WB_true = truth.v_W;
     fr.p_WB_est = est.p_W;
@@ -208,30 +217,32 @@ class EpisodeLoop {
     Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
     if (planner_ && !near_goal) {
       X_WC = camera_.camera_pose(pose_of(est));
-      input = planner_input(t, img.image, X_WC);
-      plan = run_planner(t, *input, X_WC, img.frame_index, fr);
+      input = planner_input(img, X_WC);
+      plan = run_planner(img, *input, X_WC, fr);
     }
     const FrameEvent e{t,          img.frame_index,
                        img.taken_t_s, img.image,
                        truth,      est,
                        input ? &*input : nullptr, plan ? &*plan : nullptr,
-                       X_WC,       tracked_ ? &*tracked_ : nullptr,
+                       X_WC,       img.X_WC_render,
+                       tracked_ ? &*tracked_ : nullptr,
                        tracking_active(t), fr};
     notify(&EpisodeObserver::on_frame, e);
   }
 
   /// The planner's input in the camera frame C at pose X_WC, with the
   /// utility of the current trajectory's remaining part as the bar to beat.
-  PlannerInput planner_input(double t, const DepthImage& image, const Eigen::Isometry3d& X_WC) {
-    const RigidBodyState& est = vehicle_.estimate();
+  PlannerInput planner_input(const QueuedImage& img, const Eigen::Isometry3d& X_WC) {
+    const RigidBodyState& est = img.estimate;
+    const double t = img.taken_t_s;
     const Eigen::Matrix3d R_WC = X_WC.linear();
     const Eigen::Matrix3d R_CW = R_WC.transpose();
     const Eigen::Vector3d p_WC = X_WC.translation();
     PlannerInput in;
-    in.depth = &image;
+    in.depth = &img.image;
     in.intrinsics = cfg_.camera.intrinsics;
     in.v0_C = R_CW * est.v_W;
-    in.a0_C = R_CW * vehicle_.planner_a0();
+    in.a0_C = R_CW * img.a0_W;
     in.goal_C = R_CW * (goal_W_ - p_WC);
     in.gravity_C = R_CW * vehicle_.config().vehicle.gravity_W();
     in.R_WC = R_WC;
@@ -250,8 +261,9 @@ class EpisodeLoop {
     return in;
   }
 
-  /// Runs the planner and switches to what it found.
-  PlanResult run_planner(double t, const PlannerInput& in, const Eigen::Isometry3d& X_WC, std::uint64_t frame_index,
+  /// Runs the planner and switches to what it found (starting at the
+  /// image's time, the instant its start state is of).
+  PlanResult run_planner(const QueuedImage& img, const PlannerInput& in, const Eigen::Isometry3d& X_WC,
                          FrameRecord& fr) {
     const double cpu0 = thread_cpu_seconds(), wall0 = monotonic_seconds();
     PlanResult r = planner_->plan(in);
@@ -263,9 +275,9 @@ class EpisodeLoop {
     fr.candidates_better = fr.status.collision_free;
     fr.pyramids_built = static_cast<std::uint64_t>(r.pyramids_built);
     if (r.found()) {
-      const Eigen::Vector3d cam_offset_W = pose_of(vehicle_.estimate()).linear() * cfg_.camera.X_BC.translation();
-      tracked_ = TrackedTrajectory{r.trajectory.transformed(X_WC.linear(), X_WC.translation() - cam_offset_W), t,
-                                   cam_offset_W, frame_index};
+      const Eigen::Vector3d cam_offset_W = pose_of(img.estimate).linear() * cfg_.camera.X_BC.translation();
+      tracked_ = TrackedTrajectory{r.trajectory.transformed(X_WC.linear(), X_WC.translation() - cam_offset_W),
+                                   img.taken_t_s, cam_offset_W, img.frame_index};
       fr.switched = true;
     }
     return r;
@@ -277,6 +289,7 @@ class EpisodeLoop {
     rec_.end_message = end.message;
     rec_.time_to_goal_s = end.end == EpisodeEnd::kReached ? ends_.first_in_goal_s() : EpisodeRecord::kNaN;
     metrics_.fill(rec_, end.t_s);
+    causes_.fill(rec_, end, tracked_ ? &*tracked_ : nullptr);
     notify(&EpisodeObserver::on_end, EndEvent{rec_, end.contact, tracked_ ? &*tracked_ : nullptr});
     EpisodeOutput out;
     out.record = std::move(rec_);
@@ -293,6 +306,7 @@ class EpisodeLoop {
   Vehicle vehicle_;
   EpisodeMetrics metrics_;
   EndConditions ends_;
+  EndCauseClassifier causes_;
   std::uint64_t seed_ = 0;
   bool measure_ = false;
   std::unique_ptr<Planner> planner_;

@@ -43,12 +43,16 @@ struct FrameEvent {
   double image_t_s = 0;            ///< simulated time the image was taken [s]
   const DepthImage& image;         ///< what the planner saw
   const RigidBodyState& truth;     ///< true state now
-  const RigidBodyState& estimate;  ///< the planner's state estimate now
+  /// The state the planner plans from: the estimate at the render instant
+  /// (image_t_s), not now (the two differ by the camera latency).
+  const RigidBodyState& estimate;
   /// The planner's input and result, if it ran this frame (else null).
   const PlannerInput* input = nullptr;
   const PlanResult* plan = nullptr;
   /// Camera pose in W the plan was made from (valid iff plan != null).
   Eigen::Isometry3d X_WC = Eigen::Isometry3d::Identity();
+  /// The true camera pose the image was rendered at.
+  Eigen::Isometry3d X_WC_render = Eigen::Isometry3d::Identity();
   /// What is tracked after this frame (null: nothing yet), and whether it
   /// is still running (false: holding its end point, or the start, at rest).
   const TrackedTrajectory* tracked = nullptr;
@@ -62,6 +66,7 @@ struct ControlEvent {
   double t_s = 0;
   const ControlReference& reference;
   const RigidBodyState& truth;
+  const RigidBodyState& estimate;  ///< the estimate the controller acted on
 };
 
 /// One physics substep from t_prev to t (the state is the new one).

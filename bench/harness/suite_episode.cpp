@@ -26,6 +26,7 @@ nlohmann::json suite_episode_error_record(const Suite& suite, const SuiteEpisode
   r.episode = id.episode;
   r.episode_seed = id.episode_seed;
   r.end = EpisodeEnd::kError;
+  r.cause = EndCause::kError;
   r.end_message = message;
   return to_json(r);
 }

@@ -108,12 +108,19 @@ void Vehicle::step_physics(double dt) {
   const int n = static_cast<int>(std::ceil(dt / config_.physics_dt_s - 1e-9));
   const double h = dt / std::max(n, 1);
   for (int k = 0; k < std::max(n, 1); ++k) substep(h);
+  estimate_fresh_ = false;
+}
+
+void Vehicle::sense() {
+  if (estimate_fresh_) return;
+  estimate_ = estimator_.estimate(body_.state());
+  estimate_fresh_ = true;
 }
 
 void Vehicle::step_control(const ControlReference& reference, double t) {
   if (!std::isfinite(t) || (controlled_ && t < last_control_t_))
     check::fail("Vehicle::step_control t", "must be finite and not decrease", t);
-  estimate_ = estimator_.estimate(body_.state());
+  sense();
   adaptation_.update_voltage(battery_.terminal_voltage_V());
   if (controlled_ && imu_count_ > 0)
     adaptation_.update_km(model_thrust_mean_, imu_cz_sum_ / imu_count_, t - last_control_t_);

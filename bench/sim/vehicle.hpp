@@ -1,8 +1,9 @@
 #pragma once
 // The simulated vehicle: rigid body + motors + battery + IMU + state
 // estimator + controller + thrust adaptation, stepped by the episode runner:
-//   step_control(reference, t)  at the control rate (100 Hz): draw a state
-//       estimate, update k_V (battery voltage) and k_M (IMU thrust estimate
+//   sense()  draws the state estimate of the current physics state (once:
+//       again only after the physics moved); step_control senses first;
+//   step_control(reference, t)  at the control rate (100 Hz): sense, update k_V (battery voltage) and k_M (IMU thrust estimate
 //       over the last control period), run the controller, set the motors;
 //   step_physics(dt)  at the physics rate: split into substeps of at most
 //       physics_dt_s (1 ms); per substep the motor lag is integrated exactly
@@ -58,6 +59,10 @@ class Vehicle {
   /// One control update for the reference sampled at time t [s] (t must not
   /// decrease; the k_M integral uses the time since the previous call).
   void step_control(const ControlReference& reference, double t);
+  /// Draws the state estimate of the current physics state, unless one was
+  /// drawn since the physics last moved (so the planner and the controller
+  /// of one instant see the same estimate).
+  void sense();
   /// Open-loop motor commands, bypassing the controller (tests, debugging);
   /// the collective command becomes the model's thrust for them.
   void command_motors(const MotorArray& u);
@@ -66,7 +71,7 @@ class Vehicle {
 
   double time() const { return t_; }                          ///< physics time [s]
   const RigidBodyState& truth() const { return body_.state(); }
-  const RigidBodyState& estimate() const { return estimate_; }  ///< at the last step_control
+  const RigidBodyState& estimate() const { return estimate_; }  ///< at the last sense()
   const ImuSample& imu() const { return imu_sample_; }          ///< latest raw sample
   const Imu& imu_sensor() const { return imu_; }
   const Battery& battery() const { return battery_; }
@@ -115,6 +120,7 @@ class Vehicle {
   double imu_cz_sum_ = 0.0;         ///< sum of c_z since the last control
   int imu_count_ = 0;
   bool controlled_ = false;         ///< step_control has run
+  bool estimate_fresh_ = false;     ///< estimate_ was drawn at the current physics state
   double last_control_t_ = 0.0;
 };
 

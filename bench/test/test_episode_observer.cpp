@@ -4,6 +4,7 @@
 // an observed episode's record equals an unobserved one's.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -35,9 +36,9 @@ class CheckingObserver : public EpisodeObserver {
       EXPECT_EQ(e.plan->found(), e.record.switched);
       EXPECT_EQ(e.input->depth, &e.image);
       if (e.plan->found()) {
-        // The tracked trajectory is this frame's plan, started now.
+        // The tracked trajectory is this frame's plan, started at the image's time.
         ASSERT_NE(e.tracked, nullptr);
-        EXPECT_EQ(e.tracked->t0_s, e.t_s);
+        EXPECT_EQ(e.tracked->t0_s, e.image_t_s);
         ASSERT_TRUE(e.tracked->frame_index.has_value());
         EXPECT_EQ(*e.tracked->frame_index, e.frame_index);
         EXPECT_TRUE(e.tracking_active);
@@ -144,6 +145,68 @@ TEST(EpisodeObserver, ACollisionComesWithItsContact) {
   EXPECT_TRUE(obs.contact_);
   EXPECT_EQ(obs.contact_t_, out.record.end_time_s);
   EXPECT_EQ(obs.planned_, 0);  // scripted: the planner never runs
+}
+
+/// Keeps the estimate the controller acted on at each control step, and
+/// checks that every plan starts from the estimate at its image's instant.
+class StartStateObserver : public EpisodeObserver {
+ public:
+  void on_control(const ControlEvent& e) override { estimates_.emplace_back(e.t_s, e.estimate); }
+  void on_frame(const FrameEvent& e) override {
+    if (!e.input) return;
+    ++planned_;
+    // The controller's estimate at the image's instant (on_control for that
+    // instant came before, or comes right after with zero latency).
+    pending_.push_back({e.image_t_s, e.estimate, e.input->v0_C, e.X_WC});
+  }
+  void check() const {
+    ASSERT_GT(planned_, 10);
+    for (const Pending& p : pending_) {
+      const auto it = std::find_if(estimates_.begin(), estimates_.end(),
+                                   [&](const auto& te) { return std::abs(te.first - p.image_t) < 1e-9; });
+      ASSERT_NE(it, estimates_.end()) << "no control step at " << p.image_t;
+      const RigidBodyState& at_render = it->second;
+      EXPECT_EQ(p.start.p_W, at_render.p_W) << "t = " << p.image_t;
+      EXPECT_EQ(p.start.v_W, at_render.v_W) << "t = " << p.image_t;
+      EXPECT_EQ(p.start.q_WB.coeffs(), at_render.q_WB.coeffs()) << "t = " << p.image_t;
+      // The planner's v0 is that estimate's velocity in the planning camera frame.
+      EXPECT_TRUE(p.v0_C.isApprox(p.X_WC.linear().transpose() * at_render.v_W, 1e-12));
+      EXPECT_LT((p.X_WC.translation() - at_render.p_W).norm(), 0.2);  // the camera sits on that body pose
+    }
+  }
+
+ private:
+  struct Pending {
+    double image_t;
+    RigidBodyState start;
+    Eigen::Vector3d v0_C;
+    Eigen::Isometry3d X_WC;
+  };
+  std::vector<std::pair<double, RigidBodyState>> estimates_;
+  std::vector<Pending> pending_;
+  int planned_ = 0;
+};
+
+// Issue 10, item 3: the planner plans from the state estimate at the
+// instant the image was taken, with and without camera latency (with zero
+// latency that is the estimate the controller uses at the same instant).
+TEST(EpisodeObserver, PlansStartFromTheEstimateAtTheRenderInstant) {
+  ForestSpec spec = ForestSpec::preset("medium");
+  const EmbreeDevice device;
+  const World world(generate_forest(spec, 3), device);
+  for (const double latency : {0.0, 0.03}) {
+    EpisodeConfig cfg = short_config();
+    cfg.settings.camera_latency_s = latency;
+    ASSERT_GT(cfg.vehicle.estimator.velocity_sigma_m_s, 0.0);  // noisy estimates: the instants must match exactly
+    StartStateObserver obs;
+    EpisodeOptions opt;
+    opt.observers = {&obs};
+    EpisodeIdentity id;
+    id.episode_seed = 11;
+    run_episode(world, cfg, id, make_builtin_strategy_registry(), opt);
+    SCOPED_TRACE(latency);
+    obs.check();
+  }
 }
 
 }  // namespace

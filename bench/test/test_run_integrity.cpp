@@ -269,6 +269,9 @@ TEST_F(RunIntegrity, ErrorEpisodesAreRetriedShownAndFailTheCommand) {
   nlohmann::json& victim = recs[1];
   const std::string key = victim.at("key");
   victim["end"] = "error";
+  victim["cause"] = "error";
+  victim["collision"] = nullptr;
+  victim["timeout"] = nullptr;
   victim["end_message"] = "std::bad_alloc";
   write_records(d, recs);
   // merge of a directory holding an error: written, shown, and exit != 0.

@@ -315,3 +315,101 @@ TEST(Records, JsonLinesFile) {
 
 }  // namespace
 }  // namespace rappids
+
+namespace rappids {
+namespace {
+
+EpisodeRecord collision_episode() {
+  EpisodeRecord e = episode();
+  e.end = EpisodeEnd::kCollision;
+  e.time_to_goal_s = kNaN;
+  e.cause = EndCause::kOutsideFov;
+  CollisionEvidence c;
+  c.surface = "tree";
+  c.contact_W = {12.5, -0.25, 1.1};
+  c.frame = 211;
+  c.since_plan_s = 0.4;
+  c.pixel = {-12.25, 130.5};
+  c.depth_m = 2.1;
+  c.outside_px = 12.25;
+  c.planned_depth_m = 1.9;
+  c.certified_clearance_m = 0.71;
+  c.tracking_error_m = 0.05;
+  c.tracking_margin_m = 0.3;
+  c.oracle_free = true;
+  e.collision = c;
+  return e;
+}
+
+TEST(Records, EndCauseAndItsEvidenceRoundTrip) {
+  const EpisodeRecord e = collision_episode();
+  ASSERT_NO_THROW(e.validate());
+  const nlohmann::json j = to_json(e);
+  EXPECT_EQ(j.at("cause"), "outside-fov");
+  EXPECT_TRUE(j.at("collision").at("image_depth_m").is_null());
+  EXPECT_TRUE(j.at("timeout").is_null());
+  const EpisodeRecord back = episode_from_json(j);
+  EXPECT_EQ(to_json(back).dump(), j.dump());
+  ASSERT_TRUE(back.collision && back.collision->frame);
+  EXPECT_EQ(*back.collision->frame, 211u);
+  EXPECT_EQ(back.collision->pixel, e.collision->pixel);
+  EXPECT_EQ(back.collision->oracle_free, std::optional<bool>(true));
+
+  EpisodeRecord t = episode();
+  t.end = EpisodeEnd::kTimeout;
+  t.time_to_goal_s = kNaN;
+  t.cause = EndCause::kStuck;
+  t.timeout = TimeoutEvidence{10.0, 0.25, 0.1};
+  const EpisodeRecord tb = episode_from_json(to_json(t));
+  ASSERT_TRUE(tb.timeout);
+  EXPECT_EQ(tb.cause, EndCause::kStuck);
+  EXPECT_EQ(tb.timeout->progress_m, 0.25);
+}
+
+TEST(Records, ACauseMustMatchItsEndAndCarryItsEvidence) {
+  EpisodeRecord e = collision_episode();
+  e.cause = EndCause::kStuck;  // a timeout cause on a collision
+  EXPECT_THROW(e.validate(), std::invalid_argument);
+  e = collision_episode();
+  e.collision.reset();  // a known collision cause without evidence
+  EXPECT_THROW(e.validate(), std::invalid_argument);
+  e = collision_episode();
+  e.collision->surface = "rock";
+  EXPECT_THROW(e.validate(), std::invalid_argument);
+  e = collision_episode();
+  e.collision->ground_reason = GroundReason::kThrustDeficit;  // on a tree
+  EXPECT_THROW(e.validate(), std::invalid_argument);
+  nlohmann::json j = to_json(collision_episode());
+  j.at("collision").erase("since_plan_s");
+  EXPECT_THROW(episode_from_json(j), std::invalid_argument);
+  j = to_json(collision_episode());
+  j["cause"] = "bogus";
+  EXPECT_THROW(episode_from_json(j), std::invalid_argument);
+}
+
+// Records written before causes (schema v1) still read: the cause is
+// unknown, except for the trivially known reached and error.
+TEST(Records, SchemaV1RecordsReadWithUnknownCauses) {
+  for (const auto& [end, cause] : {std::pair{EpisodeEnd::kReached, EndCause::kReached},
+                                   std::pair{EpisodeEnd::kCollision, EndCause::kUnknown},
+                                   std::pair{EpisodeEnd::kTimeout, EndCause::kUnknown},
+                                   std::pair{EpisodeEnd::kError, EndCause::kError}}) {
+    EpisodeRecord e = episode();
+    e.end = end;
+    if (end != EpisodeEnd::kReached) e.time_to_goal_s = kNaN;
+    nlohmann::json j = to_json(e);
+    j["schema"] = std::string(kEpisodeSchemaV1);
+    j.erase("cause");
+    j.erase("collision");
+    j.erase("timeout");
+    const EpisodeRecord back = episode_from_json(j);
+    EXPECT_EQ(back.cause, cause) << to_string(end);
+    EXPECT_FALSE(back.collision.has_value());
+  }
+  nlohmann::json j = to_json(episode());
+  j.erase("cause");  // v2 without its cause
+  EXPECT_THROW(episode_from_json(j), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rappids

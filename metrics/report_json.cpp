@@ -5,6 +5,14 @@
 namespace rappids {
 namespace {
 
+// Every cause that occurs, by name.
+nlohmann::json cause_counts_json(const CauseCounts& c) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const EndCause cause : kAllEndCauses)
+    if (c[cause] > 0) j[std::string(to_string(cause))] = c[cause];
+  return j;
+}
+
 using nlohmann::json;
 using format_detail::json_number;
 
@@ -56,6 +64,7 @@ json group_json(const GroupSummary& g) {
                             {"timeout", g.ends.timeout},
                             {"diverged", g.ends.diverged},
                             {"error", g.ends.error}}},
+              {"causes", cause_counts_json(g.causes)},
               {"success", rate_json(g.success)},
               {"collision_free", rate_json(g.collision_free)},
               {"time_to_goal_s", sample_json(g.time_to_goal_s)},
@@ -84,7 +93,9 @@ json comparison_json(const PairedComparison& c) {
               {"success_mcnemar", mcnemar_json(c.success)},
               {"collision_free_mcnemar", mcnemar_json(c.collision_free)},
               {"time_to_goal_diff_s", bootstrap_json(c.time_to_goal_diff_s)},
-              {"latency_p50_diff_s", bootstrap_json(c.latency_p50_diff_s)}};
+              {"latency_p50_diff_s", bootstrap_json(c.latency_p50_diff_s)},
+              {"causes_a", cause_counts_json(c.causes_a)},
+              {"causes_b", cause_counts_json(c.causes_b)}};
 }
 
 }  // namespace

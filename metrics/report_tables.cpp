@@ -1,4 +1,6 @@
 // tables.md and tables.tex: one table model per scene set, two renderers.
+#include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -29,8 +31,39 @@ constexpr const char* kEpisodeLatencyNote =
 struct Section {
   std::string scene_set;
   Table groups;
+  Table causes;
   Table comparisons;
 };
+
+// The causes of the failures in a scene set: variants as rows, the causes
+// that occur as columns, "count (share of the variant's episodes)".
+Table cause_table(const Summary& s, const std::string& set) {
+  Table t;
+  t.title = "End causes on " + set + " (count, % of episodes)";
+  std::vector<EndCause> present;
+  for (const EndCause c : kAllEndCauses) {
+    if (c == EndCause::kReached) continue;
+    for (const auto& g : s.groups)
+      if (g.scene_set == set && g.causes[c] > 0) {
+        present.push_back(c);
+        break;
+      }
+  }
+  t.header = {"variant", "n", "failures"};
+  for (const EndCause c : present) t.header.emplace_back(to_string(c));
+  for (const auto& g : s.groups) {
+    if (g.scene_set != set) continue;
+    const std::uint64_t failures = g.n - g.ends.reached;
+    const auto cell = [&](std::uint64_t k) {
+      return std::to_string(k) + " (" + fixed(g.n ? 100.0 * static_cast<double>(k) / static_cast<double>(g.n) : 0.0, 1) + ")";
+    };
+    std::vector<std::string> row{g.variant, std::to_string(g.n), cell(failures)};
+    for (const EndCause c : present) row.push_back(g.causes[c] ? cell(g.causes[c]) : "");
+    t.rows.push_back(std::move(row));
+  }
+  t.note = "Causes: docs/DESIGN.md, \"End causes\"; \"unknown\" = records written before causes (schema v1).";
+  return t;
+}
 
 std::string percent_ci(const RateEstimate& r) {
   if (r.n == 0) return "n/a";
@@ -59,6 +92,26 @@ std::string bootstrap_cell(const BootstrapResult& b, double scale, int digits) {
          fixed(scale * b.ci.hi, digits) + "] (n = " + std::to_string(b.n) + ")";
 }
 
+// "+5 outside-fov, -3 stuck": the end causes whose counts differ between A
+// and B over the pairs, largest change first (ties in cause order).
+std::string causes_moved(const PairedComparison& c) {
+  std::vector<std::pair<long long, std::size_t>> moved;
+  for (std::size_t i = 0; i < std::size(kAllEndCauses); ++i) {
+    const long long d = static_cast<long long>(c.causes_a.n[i]) - static_cast<long long>(c.causes_b.n[i]);
+    if (d != 0 && kAllEndCauses[i] != EndCause::kReached) moved.emplace_back(d, i);
+  }
+  std::stable_sort(moved.begin(), moved.end(), [](const auto& x, const auto& y) { return std::llabs(x.first) > std::llabs(y.first); });
+  std::string out;
+  for (const auto& [d, i] : moved) {
+    if (!out.empty()) out += ", ";
+    if (d > 0) out += '+';
+    out += std::to_string(d);
+    out += ' ';
+    out += to_string(kAllEndCauses[i]);
+  }
+  return out.empty() ? "none" : out;
+}
+
 std::vector<Section> build_sections(const Summary& s) {
   std::vector<Section> out;
   auto section_for = [&](const std::string& set) -> Section& {
@@ -74,7 +127,8 @@ std::vector<Section> build_sections(const Summary& s) {
                          "CPU latency ms p50 / p90 / p99 / max", "candidates / frame", "fallback frames"};
     sec.comparisons.title = "Paired comparisons on " + set + " (A - B)";
     sec.comparisons.header = {"A", "B", "pairs", "success b/c (McNemar p)", "collision-free b/c (McNemar p)",
-                              "Δ time to goal s [95 % CI]", "Δ CPU latency p50 ms [95 % CI]"};
+                              "Δ time to goal s [95 % CI]", "Δ CPU latency p50 ms [95 % CI]",
+                              "causes moved (A - B)"};
     out.push_back(std::move(sec));
     return out.back();
   };
@@ -108,11 +162,12 @@ std::vector<Section> build_sections(const Summary& s) {
                              "they are no result and count in no rate: resume the run to retry them.";
     sec.groups.note = sec.groups.note.empty() ? note : note + " " + sec.groups.note;
   }
+  for (Section& sec : out) sec.causes = cause_table(s, sec.scene_set);
   for (const auto& c : s.comparisons) {
     section_for(c.scene_set).comparisons.rows.push_back(
         {c.variant_a, c.variant_b, std::to_string(c.n_pairs), mcnemar_cell(c.success),
          mcnemar_cell(c.collision_free), bootstrap_cell(c.time_to_goal_diff_s, 1.0, 2),
-         bootstrap_cell(c.latency_p50_diff_s, 1e3, 3)});
+         bootstrap_cell(c.latency_p50_diff_s, 1e3, 3), causes_moved(c)});
   }
   return out;
 }
@@ -211,6 +266,7 @@ std::string tables_markdown(const Summary& summary, const nlohmann::json& proven
   std::string out = "<!--\nprovenance:\n" + format_detail::provenance_text(provenance) + "\n-->\n\n";
   for (const auto& sec : build_sections(summary)) {
     md_table(out, sec.groups);
+    if (sec.causes.header.size() > 3) md_table(out, sec.causes);
     if (!sec.comparisons.rows.empty()) md_table(out, sec.comparisons);
   }
   return out;
@@ -221,6 +277,7 @@ std::string tables_latex(const Summary& summary, const nlohmann::json& provenanc
   out += "\n";
   for (const auto& sec : build_sections(summary)) {
     tex_table(out, sec.groups);
+    if (sec.causes.header.size() > 3) tex_table(out, sec.causes);
     if (!sec.comparisons.rows.empty()) tex_table(out, sec.comparisons);
   }
   return out;

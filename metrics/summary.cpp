@@ -125,6 +125,7 @@ GroupSummary summarize_group(const std::vector<const EpisodeRecord*>& episodes) 
       case EpisodeEnd::kDiverged: ++g.ends.diverged; break;
       case EpisodeEnd::kError: ++g.ends.error; break;
     }
+    ++g.causes[e->cause];
     if (e->end == EpisodeEnd::kError) continue;  // not a result: in no rate or statistic
     if (collision_free(*e)) ++n_cf;
     if (e->end == EpisodeEnd::kReached) ttg.push_back(e->time_to_goal_s);
@@ -183,6 +184,8 @@ PairedComparison compare_paired(const std::vector<EpisodeRecord>& episodes, cons
     }
     const EpisodeRecord* eb = it->second;
     ++pc.n_pairs;
+    ++pc.causes_a[ea->cause];
+    ++pc.causes_b[eb->cause];
     const bool ra = ea->end == EpisodeEnd::kReached, rb = eb->end == EpisodeEnd::kReached;
     if (ra && !rb) ++sb;
     if (!ra && rb) ++sc;

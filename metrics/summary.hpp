@@ -3,6 +3,7 @@
 // paired comparisons between variants. The output is independent of the
 // order of the input records: groups are sorted by (scene_set, variant) and
 // pairs by (scene_seed, episode).
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -43,12 +44,25 @@ struct EndCounts {
   std::uint64_t reached = 0, collision = 0, timeout = 0, diverged = 0, error = 0;
 };
 
+/// Episodes per end cause, indexed by the cause's position in kAllEndCauses.
+struct CauseCounts {
+  std::array<std::uint64_t, std::size(kAllEndCauses)> n{};
+  std::uint64_t& operator[](EndCause c) { return n[index(c)]; }
+  std::uint64_t operator[](EndCause c) const { return n[index(c)]; }
+  static std::size_t index(EndCause c) {
+    for (std::size_t i = 0; i < std::size(kAllEndCauses); ++i)
+      if (kAllEndCauses[i] == c) return i;
+    return std::size(kAllEndCauses) - 1;  // unreachable: every cause is listed
+  }
+};
+
 /// Everything the tables show for one (variant, scene set).
 struct GroupSummary {
   std::string variant;
   std::string scene_set;
   std::uint64_t n = 0;          ///< episodes, error episodes included
   EndCounts ends;
+  CauseCounts causes;           ///< why they ended (metrics/end_cause.hpp)
   // An error episode (the run threw: out of memory, a bug) is not a result:
   // it is counted in n and ends.error only, and left out of every rate,
   // statistic and pairing below.
@@ -94,6 +108,8 @@ struct PairedComparison {
   BootstrapResult time_to_goal_diff_s;
   /// mean(p50_A - p50_B) of per-episode CPU latency p50 over pairs where both are defined [s].
   BootstrapResult latency_p50_diff_s;
+  /// End causes over the pairs, of A and of B: which causes the change moves.
+  CauseCounts causes_a, causes_b;
 };
 
 /// Options of summarize().

@@ -142,9 +142,10 @@ TEST(Report, MarkdownOneTablePerSceneSet) {
   EXPECT_EQ(count(md.substr(4, close - 4), "--"), 0u);
   EXPECT_EQ(count(md, "### Scene set "), 2u);
   EXPECT_EQ(count(md, "### Paired comparisons"), 1u);  // only "sparse" has two variants
-  // Variant rows: 1 in dense, 2 in sparse, 1 comparison row.
-  EXPECT_EQ(count(md, "\n| base_line |"), 2u);
-  EXPECT_EQ(count(md, "\n| new & improved |"), 2u);
+  EXPECT_EQ(count(md, "### End causes on "), 2u);       // both sets have failures
+  // Variant rows: 1 in dense, 2 in sparse, as many cause rows, 1 comparison row.
+  EXPECT_EQ(count(md, "\n| base_line |"), 4u);
+  EXPECT_EQ(count(md, "\n| new & improved |"), 3u);
   // sparse/base_line: 9 of 12 reached -> 75.0 %.
   EXPECT_NE(md.find("| base_line | 12 | 75.0 ["), std::string::npos) << md;
   // Every table row of a table has the same number of cells as its header.
@@ -169,8 +170,8 @@ TEST(Report, LatexEscapesAndMatchesTheMarkdownTables) {
       EXPECT_EQ(l.rfind("% ", 0), 0u) << l;
     }
   }
-  EXPECT_EQ(count(tex, "\\begin{tabular}"), 3u);
-  EXPECT_EQ(count(tex, "\\end{tabular}"), 3u);
+  EXPECT_EQ(count(tex, "\\begin{tabular}"), 5u);  // per set: groups, causes; one comparison table
+  EXPECT_EQ(count(tex, "\\end{tabular}"), 5u);
   EXPECT_NE(tex.find("base\\_line"), std::string::npos);
   EXPECT_NE(tex.find("new \\& improved"), std::string::npos);
   EXPECT_NE(tex.find("$\\pm$"), std::string::npos);
@@ -185,8 +186,9 @@ TEST(Report, LatexEscapesAndMatchesTheMarkdownTables) {
     }
     EXPECT_EQ(l.find("±"), std::string::npos);
   }
-  // Same number of data rows as the Markdown tables: groups + comparisons.
-  EXPECT_EQ(count(tex, " \\\\\n"), 3u /*headers*/ + s.groups.size() + s.comparisons.size());
+  // Same number of data rows as the Markdown tables: groups (twice: their
+  // rows and their cause rows) + comparisons.
+  EXPECT_EQ(count(tex, " \\\\\n"), 5u /*headers*/ + 2 * s.groups.size() + s.comparisons.size());
 }
 
 TEST(Report, DeterministicAndWrittenToDisk) {
@@ -213,6 +215,46 @@ TEST(Report, DeterministicAndWrittenToDisk) {
   for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(slurp(dir / names[i]), first[i]) << names[i];
   std::filesystem::remove_all(dir);
   EXPECT_THROW(write_reports("/proc/rappids-cannot-write-here", example(), provenance()), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace rappids
+
+namespace rappids {
+namespace {
+
+// The cause table counts each cause per variant with its share, and the
+// paired comparison names the causes a change moves.
+TEST(Report, CauseTableAndTheCausesAChangeMoves) {
+  std::vector<EpisodeRecord> eps;
+  const auto with_cause = [](EpisodeRecord e, EndCause cause) {
+    e.cause = cause;
+    if (e.end == EpisodeEnd::kCollision) {
+      CollisionEvidence c;
+      c.surface = "tree";
+      e.collision = c;
+    }
+    EXPECT_NO_THROW(e.validate());
+    return e;
+  };
+  for (std::uint64_t i = 0; i < 10; ++i) {
+    // A: 2 reached, 6 outside-fov, 2 near-unchecked; B: 5 reached, 1 outside-fov, 4 near-unchecked.
+    eps.push_back(with_cause(make("A", "s", i, i < 2),
+                             i < 2 ? EndCause::kReached : i < 8 ? EndCause::kOutsideFov : EndCause::kNearUnchecked));
+    eps.push_back(with_cause(make("B", "s", i, i < 5),
+                             i < 5 ? EndCause::kReached : i < 6 ? EndCause::kOutsideFov : EndCause::kNearUnchecked));
+  }
+  SummaryOptions opt;
+  opt.baseline = "B";
+  const Summary s = summarize(eps, opt);
+  const std::string md = tables_markdown(s, provenance());
+  EXPECT_NE(md.find("| variant | n | failures | near-unchecked | outside-fov |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| A | 10 | 8 (80.0) | 2 (20.0) | 6 (60.0) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| B | 10 | 5 (50.0) | 4 (40.0) | 1 (10.0) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| +5 outside-fov, -2 near-unchecked |"), std::string::npos) << md;
+  const nlohmann::json j = summary_to_json(s, provenance());
+  EXPECT_EQ(j.at("groups").at(0).at("causes").at("outside-fov"), 6);
+  EXPECT_EQ(j.at("comparisons").at(0).at("causes_b").at("near-unchecked"), 4);
 }
 
 }  // namespace

@@ -186,12 +186,12 @@ int replay_and_compare(const ReplayPlan& plan, const StrategyRegistry& registry,
     std::string status = "ran  ";
     std::string detail;
     if (plan.compare_dir) {
-      const auto view = [&](const nlohmann::json& record) {
-        nlohmann::json v = deterministic_view(record);
-        if (!compare_frames) v.erase("frames");
-        return v;
-      };
-      const auto d = first_difference(view(plan.recorded.at(e.key)), view(r.record));
+      auto [recorded, replayed] = comparable_views(plan.recorded.at(e.key), r.record);
+      if (!compare_frames) {
+        recorded.erase("frames");
+        replayed.erase("frames");
+      }
+      const auto d = first_difference(recorded, replayed);
       doc["replay"] = {{"compared_to", plan.compare_dir->string()},
                        {"frames_compared", compare_frames},
                        {"match", !d.has_value()}};

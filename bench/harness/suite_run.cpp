@@ -77,6 +77,19 @@ nlohmann::json deterministic_view(nlohmann::json record) {
   return record;
 }
 
+std::pair<nlohmann::json, nlohmann::json> comparable_views(nlohmann::json a, nlohmann::json b) {
+  const auto v1 = [](const nlohmann::json& r) {
+    return r.is_object() && r.value("schema", std::string()) == kEpisodeSchemaV1;
+  };
+  if (v1(a) || v1(b)) {
+    for (nlohmann::json* r : {&a, &b}) {
+      if (!r->is_object()) continue;
+      for (const char* key : {"schema", "cause", "collision", "timeout"}) r->erase(key);
+    }
+  }
+  return {deterministic_view(std::move(a)), deterministic_view(std::move(b))};
+}
+
 BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const RunOptions& options) {
   options.shard.validate();
   if (options.out_dir.empty()) throw std::invalid_argument("run: an output directory is required");

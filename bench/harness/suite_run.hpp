@@ -16,6 +16,7 @@
 // deterministic_view() strips those for comparisons.
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -72,5 +73,11 @@ std::vector<std::string> suite_episode_keys(const nlohmann::json& suite);
 
 /// An episode record without its measured timings.
 nlohmann::json deterministic_view(nlohmann::json record);
+
+/// deterministic_view of both records, made comparable across schema
+/// versions: when either is of schema v1 (before end causes), the schema
+/// tag and the fields v2 added (cause, collision, timeout) are dropped from
+/// both, so a v1 recording still checks a v2 replay on everything it holds.
+std::pair<nlohmann::json, nlohmann::json> comparable_views(nlohmann::json a, nlohmann::json b);
 
 }  // namespace rappids

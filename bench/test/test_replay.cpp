@@ -325,5 +325,34 @@ TEST(ReplayJsonDifference, LocatesTheFirstDifference) {
   EXPECT_EQ(suite_difference(s1, s2)->path, "/seed");
 }
 
+// A recording made before end causes (schema v1) still checks a replay:
+// the fields v2 added are left out of the comparison, everything else is
+// compared (a real difference still shows).
+TEST(ReplayCompare, ASchemaV1RecordingComparesOnWhatItHolds) {
+  EpisodeRecord r;
+  r.variant = "paper";
+  r.scene_set = "s";
+  r.end = EpisodeEnd::kTimeout;
+  r.cause = EndCause::kStuck;
+  r.timeout = TimeoutEvidence{10.0, 0.5, 0.2};
+  r.path_length_m = 12.5;
+  const nlohmann::json v2 = to_json(r);
+  nlohmann::json v1 = v2;
+  v1["schema"] = std::string(kEpisodeSchemaV1);
+  v1.erase("cause");
+  v1.erase("collision");
+  v1.erase("timeout");
+  auto [a, b] = comparable_views(v1, v2);
+  EXPECT_EQ(a, b);
+  v1["path_length_m"] = 12.75;
+  std::tie(a, b) = comparable_views(v1, v2);
+  EXPECT_NE(a, b);
+  // Two v2 records compare their causes.
+  nlohmann::json other = v2;
+  other["cause"] = "loitering";
+  std::tie(a, b) = comparable_views(v2, other);
+  EXPECT_NE(a, b);
+}
+
 }  // namespace
 }  // namespace rappids

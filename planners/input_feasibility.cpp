@@ -13,6 +13,7 @@ void InputLimits::validate() const {
   check::greater("InputLimits.f_max", f_max, f_min, "f_min");
   check::positive("InputLimits.w_max", w_max);
   check::positive("InputLimits.min_section_time", min_section_time);
+  check::positive("InputLimits.max_tilt", max_tilt);
 }
 
 const char* to_string(InputFeasibility r) {
@@ -21,6 +22,7 @@ const char* to_string(InputFeasibility r) {
     case InputFeasibility::kThrustTooLow: return "thrust_too_low";
     case InputFeasibility::kThrustTooHigh: return "thrust_too_high";
     case InputFeasibility::kBodyRateTooHigh: return "body_rate_too_high";
+    case InputFeasibility::kTiltTooHigh: return "tilt_too_high";
     case InputFeasibility::kIndeterminable: return "indeterminable";
   }
   return "unknown";
@@ -38,7 +40,9 @@ class InputChecker {
         fmin2_(lim.f_min * lim.f_min),
         fmax2_(lim.f_max * lim.f_max),
         wmax2_(lim.w_max * lim.w_max),
-        min_section_(lim.min_section_time) {
+        min_section_(lim.min_section_time),
+        tilt_checked_(lim.max_tilt < M_PI),
+        cos_tilt_(std::cos(lim.max_tilt)) {
     for (int i = 0; i < 3; ++i) {
       const auto& c = traj.coeffs(i);
       f_[i] = {2.0 * c[2] - g[i], 6.0 * c[3], 12.0 * c[4], 20.0 * c[5]};
@@ -65,6 +69,28 @@ class InputChecker {
         j_vertex_[i] = -1.0;  // none
       }
     }
+    // The vertical thrust component fv = up . (s'' - g), up = -g / |g|: a
+    // cubic whose extrema are at the roots of up . s''' (a quadratic).
+    const double g_norm = g.norm();
+    const Eigen::Vector3d up = g_norm > 0.0 ? Eigen::Vector3d(-g / g_norm) : Eigen::Vector3d::UnitZ();
+    double a[3];
+    for (int k = 0; k < 4; ++k) fv_[k] = up.x() * f_[0][k] + up.y() * f_[1][k] + up.z() * f_[2][k];
+    for (int k = 0; k < 3; ++k) a[k] = up.x() * j_[0][k] + up.y() * j_[1][k] + up.z() * j_[2][k];
+    const double scale = std::fabs(a[0]) + std::fabs(a[1]) * T_ + std::fabs(a[2]) * T_ * T_;
+    if (std::fabs(a[2]) * T_ * T_ > 1e-12 * scale) {
+      const double disc = a[1] * a[1] - 4.0 * a[2] * a[0];
+      if (disc >= 0.0) {
+        const double q = -0.5 * (a[1] + std::copysign(std::sqrt(disc), a[1]));
+        if (q != 0.0) {
+          add_crit_v(q / a[2]);
+          add_crit_v(a[0] / q);
+        } else {
+          add_crit_v(0.0);
+        }
+      }
+    } else if (std::fabs(a[1]) * T_ > 1e-12 * scale) {
+      add_crit_v(-a[0] / a[1]);
+    }
   }
 
   InputFeasibility run() const {
@@ -78,6 +104,16 @@ class InputChecker {
  private:
   void add_crit(int i, double t) {
     if (t > 0.0 && t < T_ && std::isfinite(t)) crit_[i][n_crit_[i]++] = t;
+  }
+  void add_crit_v(double t) {
+    if (t > 0.0 && t < T_ && std::isfinite(t)) crit_v_[n_crit_v_++] = t;
+  }
+  /// Least vertical thrust component on [t1, t2] (exact).
+  double vertical_min(double t1, double t2) const {
+    double lo = std::fmin(f_at(fv_, t1), f_at(fv_, t2));
+    for (int k = 0; k < n_crit_v_; ++k)
+      if (crit_v_[k] > t1 && crit_v_[k] < t2) lo = std::fmin(lo, f_at(fv_, crit_v_[k]));
+    return lo;
   }
   static double f_at(const std::array<double, 4>& f, double t) {
     return ((f[3] * t + f[2]) * t + f[1]) * t + f[0];
@@ -101,6 +137,7 @@ class InputChecker {
     const double cz = f[0] * j[1] - f[1] * j[0];
     if (f2 > 0.0 && cx * cx + cy * cy + cz * cz > wmax2_ * f2 * f2)
       return InputFeasibility::kBodyRateTooHigh;
+    if (tilt_checked_ && f_at(fv_, t) < cos_tilt_ * std::sqrt(f2)) return InputFeasibility::kTiltTooHigh;
     return InputFeasibility::kFeasible;
   }
 
@@ -134,7 +171,8 @@ class InputChecker {
     if (fmin_sq > fmax2_) return InputFeasibility::kThrustTooHigh;  // whole section
     const bool thrust_ok = fmin_sq >= fmin2_ && fmax_sq <= fmax2_;
     const bool rate_ok = fmin_sq > 0.0 && jmax_sq <= wmax2_ * fmin_sq;
-    if (thrust_ok && rate_ok) return InputFeasibility::kFeasible;
+    const bool tilt_ok = !tilt_checked_ || vertical_min(t1, t2) >= cos_tilt_ * std::sqrt(fmax_sq);
+    if (thrust_ok && rate_ok && tilt_ok) return InputFeasibility::kFeasible;
 
     const double tm = 0.5 * (t1 + t2);
     if (tm - t1 < min_section_) return InputFeasibility::kIndeterminable;
@@ -147,6 +185,11 @@ class InputChecker {
 
   double T_;
   double fmin2_, fmax2_, wmax2_, min_section_;
+  bool tilt_checked_;
+  double cos_tilt_;
+  std::array<double, 4> fv_{};  // up . (s'' - g), ascending powers
+  double crit_v_[2] = {0.0, 0.0};
+  int n_crit_v_ = 0;
   std::array<std::array<double, 4>, 3> f_;  // s'' - g per axis, ascending powers
   std::array<std::array<double, 3>, 3> j_;  // s''' per axis, ascending powers
   double crit_[3][2];

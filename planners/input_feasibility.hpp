@@ -1,7 +1,12 @@
 #pragma once
 // Input feasibility of a motion primitive (Mueller, Hehn, D'Andrea, T-RO 2015,
 // Sec. V): the mass-normalised collective thrust |s''(t) - g| must stay in
-// [f_min, f_max] and the roll/pitch body rate below w_max on [0, T].
+// [f_min, f_max] and the roll/pitch body rate below w_max on [0, T]; and the
+// thrust direction within max_tilt of the vertical -g/|g|. The controller
+// clamps its thrust vector to a tilt cone (bench/sim/controller.hpp), so a
+// trajectory asking for more cannot be tracked: without this limit the
+// planner certified trajectories asking for 75-85 deg of tilt at 1-2 m/s^2
+// of vertical thrust, and tracking them flipped the vehicle (issue 10).
 #include <Eigen/Core>
 
 #include "planners/trajectory.hpp"
@@ -13,8 +18,12 @@ struct InputLimits {
   double f_max = 30.0;              ///< maximum mass-normalised collective thrust [m/s^2]
   double w_max = 20.0;              ///< maximum roll/pitch body rate [rad/s]
   double min_section_time = 0.02;   ///< shortest section the recursion examines [s]
+  /// Largest angle between the thrust s'' - g and the vertical [rad]; >= pi
+  /// disables the check. 0.5 rad (29 deg) stays 0.1 rad inside the
+  /// controller's default tilt clamp (0.6 rad), leaving room for feedback.
+  double max_tilt = 0.5;
   /// Throws std::invalid_argument naming the field: needs 0 <= f_min < f_max,
-  /// w_max > 0, min_section_time > 0, all finite.
+  /// w_max > 0, min_section_time > 0, max_tilt > 0, all finite.
   void validate() const;
 };
 
@@ -23,6 +32,7 @@ enum class InputFeasibility {
   kThrustTooLow,     ///< proven: thrust < f_min somewhere
   kThrustTooHigh,    ///< proven: thrust > f_max somewhere
   kBodyRateTooHigh,  ///< proven: body rate > w_max somewhere (exact at a checked time)
+  kTiltTooHigh,      ///< proven: thrust tilted beyond max_tilt (exact at a checked time)
   kIndeterminable,   ///< not decided down to min_section_time (treat as infeasible)
 };
 
@@ -38,7 +48,10 @@ const char* to_string(InputFeasibility r);
 /// Infeasibility proofs: a per-axis extreme (or the thrust at a checked time)
 /// beyond a thrust limit, the whole section's thrust below f_min, or the
 /// exact body rate |n x s'''| / |s'' - g| above w_max at a checked time
-/// (0, T and every split point). Reports the first failure found (checked
+/// (0, T and every split point), or the exact tilt above max_tilt at a
+/// checked time. The tilt is proven within the limit on a section when the
+/// least vertical thrust component (exact: its extrema are at the roots of
+/// the vertical jerk) is at least cos(max_tilt) times the bound on |s'' - g|. Reports the first failure found (checked
 /// times before sections, earlier sections first). Does not allocate.
 InputFeasibility check_input_feasibility(const Trajectory& traj, const Eigen::Vector3d& gravity,
                                          const InputLimits& limits);

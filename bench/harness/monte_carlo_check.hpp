@@ -35,6 +35,7 @@
 // and trajectories on (seed, source, i, test). Everything runs on the
 // calling thread.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -130,7 +131,7 @@ struct MonteCarloCheckConfig {
 
   // budget
   std::vector<double> budgets_s = log_spaced(1e-4, 5e-2, 20);  ///< planner wall-time budgets [s]
-  InputLimits input_limits{0.0, 30.0, 20.0, 0.02};  ///< the original's thrust 0..30 m/s^2, 20 rad/s
+  InputLimits input_limits{0.0, 30.0, 20.0, 0.02, M_PI};  ///< the original's thrust 0..30 m/s^2, 20 rad/s, no tilt limit
 
   // conservativeness
   std::vector<int> max_pyramids{1, 2, 5, 10, 15, 25, -1};  ///< caps; -1 = unlimited

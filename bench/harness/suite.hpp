@@ -63,6 +63,7 @@
 //     no_return: free-to-max-range   # | occupied-at-min-range
 //     max_pyramids: -1   pixel_buffer: 2.0   fov_clearance: 0.0
 //     f_min: 5   f_max: 30   w_max: 20   min_section_time: 0.02  # input limits
+//     max_tilt: 0.5             # thrust tilt from vertical [rad] (>= pi: off)
 //
 // Scalars follow the YAML 1.2 core schema (yaml_reader.hpp): `off` is a
 // string, quoted numbers are strings. Unknown keys, wrong types, impossible

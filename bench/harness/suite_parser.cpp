@@ -174,7 +174,7 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
 void parse_planner(const YamlValue& section, PlannerConfig& p) {
   const YamlMap m(section, {"candidates", "max_time_s", "planning_radius", "min_check_distance", "no_return",
                             "max_pyramids", "pixel_buffer", "fov_clearance", "f_min", "f_max", "w_max",
-                            "min_section_time"});
+                            "min_section_time", "max_tilt"});
   const Opt candidates = m.get("candidates");
   if (candidates) {
     const std::int64_t n = integer(*candidates, -1, EpisodeConfig::kMaxCandidates);
@@ -203,6 +203,7 @@ void parse_planner(const YamlValue& section, PlannerConfig& p) {
   if ((f_min || f_max) && !(lim.f_min < lim.f_max)) blame(f_max, f_min).fail("f_max must be > f_min");
   read_number(m, "w_max", lim.w_max, positive, "must be finite and > 0 [rad/s]");
   read_number(m, "min_section_time", lim.min_section_time, positive, "must be finite and > 0 [s]");
+  read_number(m, "max_tilt", lim.max_tilt, positive, "must be finite and > 0 [rad] (>= pi: off)");
 }
 
 // --- variants ---------------------------------------------------------------

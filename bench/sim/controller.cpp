@@ -41,12 +41,14 @@ ControlOutput Controller::compute(const ControlReference& ref, const RigidBodySt
                 gains_.velocity_kd.cwiseProduct(ref.v_W - est.v_W);
   // 2. Thrust vector with tilt limit.
   Eigen::Vector3d f_W = mass_ * (out.a_des_W - g_W_);
+  bool clamped = f_W.z() < mass_ * gains_.min_vertical_accel_m_s2;
   f_W.z() = std::max(f_W.z(), mass_ * gains_.min_vertical_accel_m_s2);
   const double f_xy = std::hypot(f_W.x(), f_W.y());
   const double f_xy_max = f_W.z() * std::tan(gains_.max_tilt_rad);
   if (f_xy > f_xy_max) {
     f_W.x() *= f_xy_max / f_xy;
     f_W.y() *= f_xy_max / f_xy;
+    clamped = true;
   }
   const double f_norm = f_W.norm();
   const Eigen::Matrix3d R_WB = est.q_WB.toRotationMatrix();
@@ -62,7 +64,12 @@ ControlOutput Controller::compute(const ControlReference& ref, const RigidBodySt
   // 4. Attitude P + jerk feedforward.
   Eigen::Quaterniond q_e = est.q_WB.conjugate() * out.q_WD;
   if (q_e.w() < 0.0) q_e.coeffs() = -q_e.coeffs();
-  const Eigen::Vector3d zdot = mass_ * (ref.j_W - ref.j_W.dot(z_D) * z_D) / f_norm;
+  // The feedforward is the rate of the UNclamped thrust direction: with a
+  // clamp active it would turn the vehicle on, beyond the tilt limit (issue
+  // 10: 5.7 rad/s of feedforward roll carried the vehicle from 8 to 89 deg
+  // against the attitude P), so it is dropped then.
+  const Eigen::Vector3d zdot =
+      clamped ? Eigen::Vector3d::Zero() : Eigen::Vector3d(mass_ * (ref.j_W - ref.j_W.dot(z_D) * z_D) / f_norm);
   const Eigen::Vector3d w_ff_D(-zdot.dot(y_D), zdot.dot(x_D), 0.0);
   Eigen::Vector3d w_des = 2.0 * gains_.attitude_kp.cwiseProduct(q_e.vec()) + q_e * w_ff_D;
   const double w_norm = w_des.norm();

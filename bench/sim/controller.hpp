@@ -10,7 +10,9 @@
 //  4. Attitude P: q_e = q_WB^-1 q_WD (shortest), w_des = 2 Ka (.) vec(q_e)
 //     + the feedforward rate from the reference jerk (zero if not given):
 //     dz_D/dt = m (j - (j . z_D) z_D) / |f_W|, w_ff = (-dz_D . y_D, dz_D . x_D, 0)
-//     in D, rotated into B; |w_des| clamped to max_rate.
+//     in D, rotated into B; |w_des| clamped to max_rate. The feedforward is
+//     dropped while a step-2 clamp is active (it is the rate of the
+//     unclamped direction and would turn the vehicle beyond the tilt limit).
 //  5. Rate P: tau_B = J Kr (.) (w_des - w) + w x J w.
 //  6. Mixing (mixer.hpp) within [f(0), f(1)] of the thrust model with gain
 //     K, then each motor's command u_i = f^-1(f_i; K) (ThrustCurve::command).

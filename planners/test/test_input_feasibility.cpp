@@ -38,6 +38,7 @@ struct Sampled {
   double f_max = 0.0;            // max |s'' - g|
   double w_max = 0.0;            // max |n x s'''| / |s'' - g| (exact body rate)
   double w_bound_max = 0.0;      // max |s'''| / |s'' - g| (the bound the check uses)
+  double tilt_max = 0.0;         // max angle of s'' - g from the vertical -g/|g| [rad]
 };
 
 Sampled sample(const Trajectory& tr, const Eigen::Vector3d& g) {
@@ -56,6 +57,7 @@ Sampled sample(const Trajectory& tr, const Eigen::Vector3d& g) {
     j[i][2] = 60 * c[5];
   }
   Sampled s;
+  const Eigen::Vector3d up = -g.normalized();
   for (int k = 0; k <= N; ++k) {
     const double t = T * k / N;
     double fv[3], jv[3];
@@ -73,18 +75,21 @@ Sampled sample(const Trajectory& tr, const Eigen::Vector3d& g) {
     s.f_max = std::max(s.f_max, fn);
     s.w_max = std::max(s.w_max, f2 > 0 ? std::sqrt(cx * cx + cy * cy + cz * cz) / f2 : INFINITY);
     s.w_bound_max = std::max(s.w_bound_max, f2 > 0 ? std::sqrt(j2) / fn : INFINITY);
+    const double vertical = up.x() * fv[0] + up.y() * fv[1] + up.z() * fv[2];
+    s.tilt_max = std::max(s.tilt_max, fn > 0 ? std::acos(std::clamp(vertical / fn, -1.0, 1.0)) : M_PI);
   }
   return s;
 }
 
-TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
-  const InputLimits lim;  // defaults: f in [5, 30] m/s^2, w_max 20 rad/s
+/// Dense-sampling cross-check of the proofs under `lim` over `kTrials`
+/// random primitives; at most `max_strict` of the truly feasible ones may be
+/// rejected, at least `min_feasible` of all must be certified.
+void dense_cross_check(const InputLimits& lim, int kTrials, double max_strict, int min_feasible) {
   lim.validate();
   Rng rng(21);
-  constexpr int kTrials = 100000;
   constexpr double kTol = 1e-9;   // rounding
   constexpr double kGrid = 1e-2;  // thrust extremes between grid points [m/s^2]
-  int counts[5] = {0, 0, 0, 0, 0};
+  int counts[6] = {0, 0, 0, 0, 0, 0};
   int needless = 0, needless_vs_bound = 0, truly_feasible = 0;
   for (int n = 0; n < kTrials; ++n) {
     const Trajectory tr = random_trajectory(rng);
@@ -92,13 +97,13 @@ TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
     const Sampled s = sample(tr, kGravityW);
     ++counts[static_cast<int>(r)];
     const bool violation = s.f_min < lim.f_min - kTol || s.f_max > lim.f_max + kTol ||
-                           s.w_max > lim.w_max * (1 + kTol);
+                           s.w_max > lim.w_max * (1 + kTol) || s.tilt_max > lim.max_tilt + kTol;
     const bool bound_violation = violation || s.w_bound_max > lim.w_max * (1 + kTol);
     truly_feasible += !violation;
     switch (r) {
       case InputFeasibility::kFeasible:
         ASSERT_FALSE(violation) << "trial " << n << ": f in [" << s.f_min << ", " << s.f_max
-                                << "], w " << s.w_max;
+                                << "], w " << s.w_max << ", tilt " << s.tilt_max;
         // Stronger: the check bounds |s'''| / f, so that bound holds too.
         ASSERT_LE(s.w_bound_max, lim.w_max * (1 + kTol)) << "trial " << n;
         break;
@@ -111,6 +116,9 @@ TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
       case InputFeasibility::kBodyRateTooHigh:
         ASSERT_GT(s.w_max, lim.w_max * (1 - 1e-6)) << "trial " << n;
         break;
+      case InputFeasibility::kTiltTooHigh:  // exact at a checked time, which lies on the grid
+        ASSERT_GT(s.tilt_max, lim.max_tilt - 1e-6) << "trial " << n;
+        break;
       case InputFeasibility::kIndeterminable: break;
     }
     if (r != InputFeasibility::kFeasible) {
@@ -121,13 +129,56 @@ TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
   const double strict = static_cast<double>(needless) / truly_feasible;
   std::cout << "[ input feasibility ] " << kTrials << " trajectories: feasible " << counts[0]
             << ", thrust_too_low " << counts[1] << ", thrust_too_high " << counts[2]
-            << ", body_rate_too_high " << counts[3] << ", indeterminable " << counts[4] << "\n"
+            << ", body_rate_too_high " << counts[3] << ", tilt_too_high " << counts[4]
+            << ", indeterminable " << counts[5] << "\n"
             << "  dense sampling finds no violation in " << truly_feasible << "; of these "
             << needless << " rejected (" << 100.0 * strict << " %); rejected although even the "
             << "|jerk|/thrust rate bound holds everywhere: " << needless_vs_bound << "\n";
-  EXPECT_LT(strict, 0.20);
-  EXPECT_GT(counts[0], kTrials / 10);  // the distribution is not trivially infeasible
-  EXPECT_GT(counts[1] + counts[2] + counts[3], kTrials / 10);
+  EXPECT_LT(strict, max_strict);
+  EXPECT_GT(counts[0], min_feasible);  // the distribution is not trivially infeasible
+  EXPECT_GT(counts[1] + counts[2] + counts[3] + counts[4], kTrials / 10);
+  if (lim.max_tilt < M_PI) {
+    EXPECT_GT(counts[4], kTrials / 20);  // the tilt proofs are exercised
+  }
+}
+
+TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolation) {
+  InputLimits lim;  // f in [5, 30] m/s^2, w_max 20 rad/s, tilt off
+  lim.max_tilt = M_PI;
+  dense_cross_check(lim, 100000, 0.20, 10000);
+}
+
+TEST(InputFeasibility, NeverFeasibleWhereDenseSamplingFindsAViolationWithTilt) {
+  // The defaults, with the 0.5 rad tilt limit: in this wide distribution
+  // (a0 up to 10 m/s^2 per axis) 2 in 3 primitives tilt too far; the section
+  // bound (least vertical thrust against the largest |s'' - g|) is looser
+  // than the thrust bounds: measured 22 % of the truly feasible rejected.
+  dense_cross_check(InputLimits{}, 50000, 0.30, 2500);
+}
+
+TEST(InputFeasibility, TiltLimitAnalyticCases) {
+  // Constant horizontal acceleration a (v0 = at-rest start with a0 = a,
+  // pT = a T^2 / 2 + v0 T with the end conditions of the primitive do not
+  // keep a constant, so use a straight-line hop and its exact tilt instead):
+  // hover is tilt 0; a trajectory whose thrust is tilted 40 deg at t = 0
+  // fails a 0.5 rad limit and passes a 0.8 rad one; pi disables the check.
+  InputLimits lim;
+  lim.f_min = 0.0;
+  const Trajectory hover(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+                         Eigen::Vector3d::Zero(), 1.0);
+  EXPECT_EQ(check_input_feasibility(hover, kGravityW, lim), InputFeasibility::kFeasible);
+  const double a = 9.81 * std::tan(40.0 * M_PI / 180.0);  // 40 deg at t = 0
+  const Trajectory tilted(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d(a, 0, 0),
+                          Eigen::Vector3d(0.5, 0, 0), 2.0);
+  const Sampled s = sample(tilted, kGravityW);
+  EXPECT_NEAR(s.tilt_max, 40.0 * M_PI / 180.0, 1e-9);  // the largest tilt is at t = 0
+  lim.max_tilt = 0.5;
+  EXPECT_EQ(check_input_feasibility(tilted, kGravityW, lim), InputFeasibility::kTiltTooHigh);
+  lim.max_tilt = 0.8;
+  EXPECT_EQ(check_input_feasibility(tilted, kGravityW, lim), InputFeasibility::kFeasible);
+  lim.max_tilt = M_PI;
+  EXPECT_EQ(check_input_feasibility(tilted, kGravityW, lim), InputFeasibility::kFeasible);
+  EXPECT_STREQ(to_string(InputFeasibility::kTiltTooHigh), "tilt_too_high");
 }
 
 TEST(InputFeasibility, HoverAndThrustLimits) {
@@ -238,6 +289,9 @@ TEST(InputFeasibility, ValidateNamesTheField) {
   l = {};
   l.min_section_time = NAN;
   expect_bad(l, "min_section_time");
+  l = {};
+  l.max_tilt = 0;
+  expect_bad(l, "max_tilt");
   EXPECT_STREQ(to_string(InputFeasibility::kBodyRateTooHigh), "body_rate_too_high");
 }
 

@@ -216,6 +216,60 @@ TEST(CertifiedTracking, RandomChainsRappidsVehicleThrustAdaptation) {
                             PlannerConfig{}.input_limits, 60, 3000));
 }
 
+TEST(CertifiedTracking, HardestCertifiedVerticalBrakes) {
+  // Falling straight down at 2-8 m/s, the shortest stop the check certifies
+  // (T in 1.5-3 s, the sampler's range): its thrust reaches f_max-level
+  // values the motors cannot give (24.4 m/s^2 at 16 V, 21.4 at 15 V), so
+  // the collective saturates; the vehicle must still stay upright and brake.
+  const InputLimits lim = PlannerConfig{}.input_limits;
+  int flown = 0;
+  for (const AccelerationSource src : {AccelerationSource::kThrustCommand, AccelerationSource::kImu}) {
+    for (const ThrustAdaptationMode mode : {ThrustAdaptationMode::kKvKm, ThrustAdaptationMode::kOff}) {
+      for (double speed = 2.0; speed <= 8.0; speed += 1.0) {
+        for (double T = 1.5; T <= 3.0; T += 0.5) {
+          const Eigen::Vector3d p0(0.0, 0.0, 20.0), v0(0.0, 0.0, -speed);
+          std::optional<Trajectory> hardest;
+          double peak = 0.0;
+          for (double d = 0.05; d <= speed * T; d += 0.05) {  // shortest certified stop
+            const Trajectory cand(p0, v0, Eigen::Vector3d::Zero(), p0 - Eigen::Vector3d(0.0, 0.0, d), T);
+            if (check_input_feasibility(cand, kGravity, lim) != InputFeasibility::kFeasible) continue;
+            hardest = cand;
+            for (int i = 0; i <= 100; ++i) peak = std::max(peak, (cand.acceleration(T * i / 100.0) - kGravity).norm());
+            break;
+          }
+          if (!hardest) continue;
+          RigidBodyState x0;
+          x0.p_W = p0;
+          x0.v_W = v0;
+          const VehicleConfig cfg = paper_vehicle(mode, src);
+          Vehicle v(cfg, 17 + flown, x0);
+          double max_tilt = 0.0, max_err = 0.0;
+          for (long k = 0; k <= std::lround((T + 1.0) / cfg.control_dt_s); ++k) {
+            const double t = k * cfg.control_dt_s;
+            ControlReference ref = reference_at(hardest, 0.0, p0, t);
+            ref.yaw = 0.3;
+            v.step_control(ref, t);
+            for (int i = 0; i < 10; ++i) {
+              v.step_physics(cfg.control_dt_s / 10.0);
+              max_tilt = std::max(max_tilt, tilt_of(v.truth()));
+              max_err = std::max(max_err, (v.truth().p_W - ref.p_W).norm());
+            }
+          }
+          ++flown;
+          if (speed == 8.0 && T == 1.5)
+            std::printf("brake from %.0f m/s in %.1f s (adaptation %s): peak thrust %.1f m/s^2, max tilt %.1f deg, "
+                        "max error %.3f m\n",
+                        speed, T, to_string(mode).c_str(), peak, max_tilt * 180.0 / M_PI, max_err);
+          EXPECT_LT(max_tilt, kMaxTiltRad) << speed << " m/s, T " << T;
+          EXPECT_LT(max_err, 2.0) << speed << " m/s, T " << T;
+          EXPECT_LT(v.truth().v_W.norm(), 0.5) << speed << " m/s, T " << T;  // it did stop
+        }
+      }
+    }
+  }
+  EXPECT_GT(flown, 80);
+}
+
 /// A trajectory switched to in a diverged flight, and the true state then
 /// (logged at full precision from the flight on commit 622a728 / b27eb5e).
 struct RecordedSwitch {

@@ -69,6 +69,71 @@ void depth_to_mm(const float* t, std::int32_t min_bits, std::int32_t max_bits, s
 #endif
 }
 
+/// The noisy counterpart of depth_to_mm for 4 pixels: t[k] in range (as
+/// there) gets zn = t + t^2 s normal[k] (in double), and mm[k] = zn rounded
+/// to the nearest mm if keep[k] != 0 and min_z <= zn <= max_z, else 0.
+void noisy_depth_to_mm(const float* t, const float* normal, const std::uint32_t* keep, double s, std::int32_t min_bits,
+                       std::int32_t max_bits, double min_z, double max_z, std::uint16_t* mm) {
+#if defined(__SSE2__)
+  const __m128 tv = _mm_load_ps(t);
+  const __m128i bits = _mm_castps_si128(tv);
+  const __m128i in = _mm_andnot_si128(
+      _mm_or_si128(_mm_cmplt_epi32(bits, _mm_set1_epi32(min_bits)), _mm_cmpgt_epi32(bits, _mm_set1_epi32(max_bits))),
+      _mm_loadu_si128(reinterpret_cast<const __m128i*>(keep)));
+  // Out of range or dropped: z = 1 (finite), masked out below.
+  const __m128 inf = _mm_castsi128_ps(in);
+  const __m128 zt = _mm_or_ps(_mm_and_ps(inf, tv), _mm_andnot_ps(inf, _mm_set1_ps(1.0f)));
+  const __m128 nv = _mm_load_ps(normal);
+  const __m128d sd = _mm_set1_pd(s), lo = _mm_set1_pd(min_z), hi = _mm_set1_pd(max_z);
+  const __m128d k1000 = _mm_set1_pd(1000.0), khalf = _mm_set1_pd(0.5);
+  __m128i v[2];
+  for (int h = 0; h < 2; ++h) {
+    const __m128 zh = h == 0 ? zt : _mm_movehl_ps(zt, zt);
+    const __m128 nh = h == 0 ? nv : _mm_movehl_ps(nv, nv);
+    const __m128d z = _mm_cvtps_pd(zh);
+    const __m128d zn = _mm_add_pd(z, _mm_mul_pd(_mm_mul_pd(_mm_mul_pd(z, z), sd), _mm_cvtps_pd(nh)));
+    // The lanes' 32-bit in-masks widened to 64 bits.
+    const __m128i inh = h == 0 ? _mm_unpacklo_epi32(in, in) : _mm_unpackhi_epi32(in, in);
+    const __m128d ok = _mm_and_pd(_mm_castsi128_pd(inh), _mm_and_pd(_mm_cmpge_pd(zn, lo), _mm_cmple_pd(zn, hi)));
+    v[h] = _mm_cvttpd_epi32(_mm_add_pd(_mm_mul_pd(_mm_and_pd(ok, zn), k1000), khalf));
+  }
+  const __m128i vi = _mm_unpacklo_epi64(v[0], v[1]);
+  __m128i p = _mm_packs_epi32(_mm_sub_epi32(vi, _mm_set1_epi32(32768)), _mm_setzero_si128());
+  p = _mm_xor_si128(p, _mm_set1_epi16(static_cast<short>(0x8000)));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(mm), p);
+#else
+  for (int k = 0; k < 4; ++k) {
+    const std::int32_t b = float_bits(t[k]);
+    const bool in = b >= min_bits && b <= max_bits && keep[k] != 0;
+    const double z = in ? static_cast<double>(t[k]) : 1.0;
+    const double zn = z + z * z * s * static_cast<double>(normal[k]);
+    const bool ok = in && zn >= min_z && zn <= max_z;
+    mm[k] = static_cast<std::uint16_t>(static_cast<std::int32_t>((ok ? zn : 0.0) * 1000.0 + 0.5));
+  }
+#endif
+}
+
+/// Whether any of the n (a multiple of 4) depths t is in range (the bits
+/// compared as in depth_to_mm).
+bool any_in_range(const float* t, int n, std::int32_t min_bits, std::int32_t max_bits) {
+#if defined(__SSE2__)
+  __m128i any = _mm_setzero_si128();
+  for (int k = 0; k < n; k += 4) {
+    const __m128i bits = _mm_castps_si128(_mm_load_ps(t + k));
+    any = _mm_or_si128(any, _mm_andnot_si128(_mm_or_si128(_mm_cmplt_epi32(bits, _mm_set1_epi32(min_bits)),
+                                                           _mm_cmpgt_epi32(bits, _mm_set1_epi32(max_bits))),
+                                             _mm_set1_epi32(-1)));
+  }
+  return _mm_movemask_epi8(any) != 0;
+#else
+  for (int k = 0; k < n; ++k) {
+    const std::int32_t b = float_bits(t[k]);
+    if (b >= min_bits && b <= max_bits) return true;
+  }
+  return false;
+#endif
+}
+
 }  // namespace
 
 Eigen::Isometry3d DepthCameraSpec::default_X_BC() {
@@ -176,47 +241,61 @@ void DepthCamera::render_band(int band, std::uint64_t frame_seed, DepthImage& ou
   const float tmax = static_cast<float>(K.max_range);
   for (int k = 0; k < 16; ++k) rays.tmax[k] = tmax;
   alignas(16) std::uint16_t mm[16];
+  if (!noisy) {
+    for (int u0 = 0; u0 < K.width; u0 += kTileW) {
+      // d_W = R_WC (x, y, 1): its z_C component is 1, so t along d is z-depth.
+      make_tile_rays(u0, row_x, row_y, row_z, row_active, rays);
+      caster_.intersect16(rays, hits, HitDetail::kDepth);
+      depth_to_mm(hits.t, min_bits, max_bits, mm);
+      const int cols = std::min(kTileW, K.width - u0);
+      for (int r = 0; r < kTileH && v0 + r < K.height; ++r)
+        std::memcpy(&out.mm[static_cast<std::size_t>(v0 + r) * K.width + u0], &mm[r * kTileW],
+                    static_cast<std::size_t>(cols) * sizeof(std::uint16_t));
+    }
+    return;
+  }
+  // Noisy: the band is cast in chunks of kChunk columns into t, then each
+  // row of the chunk gets its noise in groups of DepthNoiseRow::kGroup pixels
+  // (groups without a return, e.g. sky, need no draws).
   static_assert(kTileH == 4, "one noise stream per row of the band");
   const DepthNoiseRow noise_rows[kTileH] = {
       DepthNoiseRow(spec_.noise, K.fx, frame_seed, v0 + 0), DepthNoiseRow(spec_.noise, K.fx, frame_seed, v0 + 1),
       DepthNoiseRow(spec_.noise, K.fx, frame_seed, v0 + 2), DepthNoiseRow(spec_.noise, K.fx, frame_seed, v0 + 3)};
-  for (int u0 = 0; u0 < K.width; u0 += kTileW) {
-    // d_W = R_WC (x, y, 1): its z_C component is 1, so t along d is z-depth.
-    make_tile_rays(u0, row_x, row_y, row_z, row_active, rays);
-    caster_.intersect16(rays, hits, HitDetail::kDepth);
-    if (!noisy) {
-      depth_to_mm(hits.t, min_bits, max_bits, mm);
-    } else {
-      // Branch-free apart from the normal quantile's tails (5 % of pixels):
-      // the draws are made for every pixel, used where there is a return.
-      for (int r = 0; r < kTileH; ++r) {
-        const DepthNoiseRow& noise = noise_rows[r];
-        const double s = noise.sigma_per_z2();
-        bool any = false;
-        for (int c = 0; c < kTileW; ++c) {
-          const double z = hits.t[r * kTileW + c];
-          any |= (z >= min_z) & (z <= max_z);
-        }
-        if (!any) {  // e.g. sky: no draws needed
-          for (int c = 0; c < kTileW; ++c) mm[r * kTileW + c] = 0;
+  constexpr int kGroup = DepthNoiseRow::kGroup;
+  constexpr int kChunk = 256;
+  static_assert(kChunk % kGroup == 0 && kGroup % kTileW == 0, "chunks of whole groups of whole tiles");
+  alignas(16) float t[kTileH][kChunk];
+  alignas(16) std::uint16_t row_mm[kChunk];
+  alignas(16) float normal[kGroup];
+  alignas(16) std::uint32_t keep[kGroup];
+  for (int c0 = 0; c0 < K.width; c0 += kChunk) {
+    const int n = std::min(kChunk, K.width - c0);
+    const int n_groups = (n + kGroup - 1) / kGroup;
+    for (int u = 0; u < n_groups * kGroup; u += kTileW) {
+      if (u >= n) {  // padding tiles of the last group: no ray
+        for (int r = 0; r < kTileH; ++r)
+          for (int c = 0; c < kTileW; ++c) t[r][u + c] = std::numeric_limits<float>::infinity();
+        continue;
+      }
+      make_tile_rays(c0 + u, row_x, row_y, row_z, row_active, rays);
+      caster_.intersect16(rays, hits, HitDetail::kDepth);
+      for (int r = 0; r < kTileH; ++r) std::memcpy(&t[r][u], &hits.t[r * kTileW], kTileW * sizeof(float));
+    }
+    for (int r = 0; r < kTileH && v0 + r < K.height; ++r) {
+      const DepthNoiseRow& noise = noise_rows[r];
+      const double s = noise.sigma_per_z2();
+      for (int g = 0; g < n_groups * kGroup; g += kGroup) {
+        if (!any_in_range(&t[r][g], kGroup, min_bits, max_bits)) {  // e.g. sky: no draws needed
+          std::memset(&row_mm[g], 0, kGroup * sizeof(std::uint16_t));
           continue;
         }
-        for (int c = 0; c < kTileW; ++c) {
-          const int k = r * kTileW + c;
-          const double z = hits.t[k];
-          const bool in = (z >= min_z) & (z <= max_z);
-          const DepthNoiseRow::PixelNoise p = noise.pixel(u0 + c);
-          const double zt = in ? z : 1.0;  // finite everywhere
-          const double zn = zt + zt * zt * s * p.normal;
-          const bool ok = in & !p.dropout & (zn >= min_z) & (zn <= max_z);
-          mm[k] = static_cast<std::uint16_t>(static_cast<std::int32_t>((ok ? zn : 0.0) * 1000.0 + 0.5));
-        }
+        noise.draws(c0 + g, normal, keep);
+        for (int k = 0; k < kGroup; k += 4)
+          noisy_depth_to_mm(&t[r][g + k], &normal[k], &keep[k], s, min_bits, max_bits, min_z, max_z, &row_mm[g + k]);
       }
+      std::memcpy(&out.mm[static_cast<std::size_t>(v0 + r) * K.width + c0], row_mm,
+                  static_cast<std::size_t>(n) * sizeof(std::uint16_t));
     }
-    const int cols = std::min(kTileW, K.width - u0);
-    for (int r = 0; r < kTileH && v0 + r < K.height; ++r)
-      std::memcpy(&out.mm[static_cast<std::size_t>(v0 + r) * K.width + u0], &mm[r * kTileW],
-                  static_cast<std::size_t>(cols) * sizeof(std::uint16_t));
   }
 }
 

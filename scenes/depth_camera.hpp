@@ -14,14 +14,17 @@
 // the hit parameter is the z-depth, and rays end at z = max_range.
 //
 // Threads: `threads` OpenMP threads render bands of 4 rows (dynamic
-// schedule); every pixel is computed independently (noise seeded per frame,
+// schedule; a noisy band is cast in chunks of 256 columns, then noised in
+// groups of 32 pixels, skipping groups without a return); every pixel is computed independently (noise seeded per frame,
 // row and column), so images are byte-identical for any thread count. On a
 // machine shared with other busy processes, OpenMP's default spin-waiting
 // makes threads > 1 slow; run with OMP_WAIT_POLICY=passive there.
 //
 // Speed (one core of a 2-vCPU AVX-512 EPYC, 640x480, rho = 0.2, flat ground,
 // noise off): about 3 ms per frame with trunks only, 3.4 ms with branches;
-// stereo noise adds about 1.8 ms (bm_render.cpp).
+// stereo noise adds about 23 % (0.9 ms against 3.8 ms in one run of
+// BM_RenderDepth and BM_RenderDepthNoise, load 5.7; it was 58 % before the
+// Box-Muller draws of issue 13).
 #include <cstdint>
 #include <vector>
 

@@ -1,6 +1,11 @@
 #include "scenes/depth_noise.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "scenes/random.hpp"
@@ -36,30 +41,162 @@ const char* DepthNoise::kind_name(Kind kind) {
   return "?";
 }
 
-namespace detail {
-double normal_quantile_tail(double p) {
-  // P. J. Acklam's algorithm (2003), tail regions.
-  constexpr double c[6] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                           -2.549732539343734e+00, 4.374664141464968e+00,  2.938163982698783e+00};
-  constexpr double d[4] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                           3.754408661907416e+00};
-  const bool lower = p < 0.5;
-  const double q = std::sqrt(-2.0 * (lower ? std::log(p) : std::log1p(-p)));
-  const double x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-                   ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  return lower ? x : -x;
-}
-}  // namespace detail
+namespace {
 
-double standard_normal_quantile(double p) {
-  if (!(p > 0.0 && p < 1.0)) {
-    if (p == 0.0) return -HUGE_VAL;
-    if (p == 1.0) return HUGE_VAL;
-    return std::nan("");
+// Box-Muller in float (Cephes' logf, sinf and cosf polynomials, |x| <= pi/4
+// for the trig ones). box_muller() is the scalar form, draws() the SSE2 form
+// of the same operations in the same order (-ffp-contract=off: no FMA), so
+// both give the same bits.
+constexpr float kLog[9] = {7.0376836292E-2f, -1.1514610310E-1f, 1.1676998740E-1f, -1.2420140846E-1f,
+                           1.4249322787E-1f, -1.6668057665E-1f, 2.0000714765E-1f, -2.4999993993E-1f,
+                           3.3333331174E-1f};
+constexpr float kSqrtHalf = 0.707106781186547524f;
+constexpr float kLn2Lo = -2.12194440e-4f, kLn2Hi = 0.693359375f;
+constexpr float kSin[3] = {-1.9515295891E-4f, 8.3321608736E-3f, -1.6666654611E-1f};
+constexpr float kCos[3] = {2.443315711809948E-5f, -1.388731625493765E-3f, 4.166664568298827E-2f};
+constexpr float kAngleStep = 1.8725351414619535e-07f;  // pi / 2^24 [rad]
+
+std::uint32_t float_bits(float f) {
+  std::uint32_t b;
+  std::memcpy(&b, &f, sizeof b);
+  return b;
+}
+float bits_float(std::uint32_t b) {
+  float f;
+  std::memcpy(&f, &b, sizeof f);
+  return f;
+}
+
+}  // namespace
+
+void box_muller(std::uint32_t a, std::uint32_t b, float& n0, float& n1) {
+  // ln u1, u1 = (2 (a >> 9) + 1) 2^-24: u1 = x 2^e with x in [sqrt(1/2), sqrt(2)).
+  const float u1 = static_cast<float>(static_cast<std::int32_t>(((a >> 9) << 1) | 1u)) * 0x1.0p-24f;
+  const std::uint32_t ub = float_bits(u1);
+  float e = static_cast<float>(static_cast<std::int32_t>(ub >> 23) - 126);
+  float x = bits_float((ub & 0x007fffffu) | 0x3f000000u);  // in [0.5, 1)
+  if (x < kSqrtHalf) {
+    e = e - 1.0f;
+    x = x + x - 1.0f;
+  } else {
+    x = x - 1.0f;
   }
-  constexpr double p_low = 0.02425;
-  if (p < p_low || p > 1.0 - p_low) return detail::normal_quantile_tail(p);
-  return detail::normal_quantile_central(p);
+  const float z = x * x;
+  float y = kLog[0];
+  for (int i = 1; i < 9; ++i) y = y * x + kLog[i];
+  y = y * x * z;
+  y = y + e * kLn2Lo;
+  y = y - 0.5f * z;
+  float ln = x + y;
+  ln = ln + e * kLn2Hi;
+  const float r = std::sqrt(-2.0f * ln);
+  // The angle: quadrant q = top 2 of b's 24 high bits, the rest an odd
+  // offset t in (-2^22, 2^22) from the quadrant's centre, |xa| < pi/4.
+  const std::uint32_t m = b >> 8;
+  const std::uint32_t q = m >> 22;
+  const float xa = static_cast<float>(static_cast<std::int32_t>(((m & 0x3fffffu) << 1) | 1u) - (1 << 22)) * kAngleStep;
+  const float za = xa * xa;
+  const float s = ((kSin[0] * za + kSin[1]) * za + kSin[2]) * za * xa + xa;
+  const float c = ((kCos[0] * za + kCos[1]) * za + kCos[2]) * za * za - 0.5f * za + 1.0f;
+  // Rotate (c, s) by q quarter turns.
+  float cq = (q & 1u) ? -s : c, sq = (q & 1u) ? c : s;
+  if (q & 2u) {
+    cq = -cq;
+    sq = -sq;
+  }
+  n0 = r * cq;
+  n1 = r * sq;
+}
+
+#if defined(__SSE2__)
+namespace {
+/// box_muller() on four pairs of words (a, b) at once: n0, n1 lane by lane.
+inline void box_muller4(__m128i av, __m128i bv, __m128& n0, __m128& n1) {
+  const __m128i one = _mm_set1_epi32(1);
+  const __m128 onef = _mm_set1_ps(1.0f);
+  const __m128 u1 = _mm_mul_ps(_mm_cvtepi32_ps(_mm_or_si128(_mm_slli_epi32(_mm_srli_epi32(av, 9), 1), one)),
+                               _mm_set1_ps(0x1.0p-24f));
+  const __m128i ub = _mm_castps_si128(u1);
+  __m128 e = _mm_cvtepi32_ps(_mm_sub_epi32(_mm_srli_epi32(ub, 23), _mm_set1_epi32(126)));
+  __m128 x = _mm_castsi128_ps(_mm_or_si128(_mm_and_si128(ub, _mm_set1_epi32(0x007fffff)), _mm_set1_epi32(0x3f000000)));
+  const __m128 small = _mm_cmplt_ps(x, _mm_set1_ps(kSqrtHalf));
+  e = _mm_sub_ps(e, _mm_and_ps(small, onef));
+  x = _mm_sub_ps(_mm_add_ps(x, _mm_and_ps(small, x)), onef);  // x + x - 1 or x - 1
+  const __m128 z = _mm_mul_ps(x, x);
+  __m128 y = _mm_set1_ps(kLog[0]);
+  for (int i = 1; i < 9; ++i) y = _mm_add_ps(_mm_mul_ps(y, x), _mm_set1_ps(kLog[i]));
+  y = _mm_mul_ps(_mm_mul_ps(y, x), z);
+  y = _mm_add_ps(y, _mm_mul_ps(e, _mm_set1_ps(kLn2Lo)));
+  y = _mm_sub_ps(y, _mm_mul_ps(_mm_set1_ps(0.5f), z));
+  __m128 ln = _mm_add_ps(x, y);
+  ln = _mm_add_ps(ln, _mm_mul_ps(e, _mm_set1_ps(kLn2Hi)));
+  const __m128 r = _mm_sqrt_ps(_mm_mul_ps(_mm_set1_ps(-2.0f), ln));
+  const __m128i m = _mm_srli_epi32(bv, 8);
+  const __m128i q = _mm_srli_epi32(m, 22);
+  const __m128i t = _mm_sub_epi32(_mm_or_si128(_mm_slli_epi32(_mm_and_si128(m, _mm_set1_epi32(0x3fffff)), 1), one),
+                                  _mm_set1_epi32(1 << 22));
+  const __m128 xa = _mm_mul_ps(_mm_cvtepi32_ps(t), _mm_set1_ps(kAngleStep));
+  const __m128 za = _mm_mul_ps(xa, xa);
+  __m128 ps = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(kSin[0]), za), _mm_set1_ps(kSin[1]));
+  ps = _mm_add_ps(_mm_mul_ps(ps, za), _mm_set1_ps(kSin[2]));
+  const __m128 s = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(ps, za), xa), xa);
+  __m128 pc = _mm_add_ps(_mm_mul_ps(_mm_set1_ps(kCos[0]), za), _mm_set1_ps(kCos[1]));
+  pc = _mm_add_ps(_mm_mul_ps(pc, za), _mm_set1_ps(kCos[2]));
+  const __m128 c = _mm_add_ps(_mm_sub_ps(_mm_mul_ps(_mm_mul_ps(pc, za), za), _mm_mul_ps(_mm_set1_ps(0.5f), za)), onef);
+  const __m128 odd = _mm_castsi128_ps(_mm_cmpeq_epi32(_mm_and_si128(q, one), one));
+  const __m128 sign = _mm_castsi128_ps(_mm_slli_epi32(_mm_srli_epi32(q, 1), 31));
+  const __m128 negs = _mm_xor_ps(s, _mm_set1_ps(-0.0f));
+  const __m128 cq = _mm_xor_ps(_mm_or_ps(_mm_and_ps(odd, negs), _mm_andnot_ps(odd, c)), sign);
+  const __m128 sq = _mm_xor_ps(_mm_or_ps(_mm_and_ps(odd, c), _mm_andnot_ps(odd, s)), sign);
+  n0 = _mm_mul_ps(r, cq);
+  n1 = _mm_mul_ps(r, sq);
+}
+/// Two 64-bit words as one vector, without a round trip through memory.
+inline __m128i two_words(std::uint64_t lo, std::uint64_t hi) {
+  return _mm_unpacklo_epi64(_mm_cvtsi64_si128(static_cast<long long>(lo)), _mm_cvtsi64_si128(static_cast<long long>(hi)));
+}
+}  // namespace
+#endif
+
+void DepthNoiseRow::draws(int col0, float* normal, std::uint32_t* keep) const {
+  static_assert(kGroup % 8 == 0, "whole SSE2 vectors of four Box-Muller pairs");
+#if defined(__SSE2__) && defined(__x86_64__)
+  // Dropout if the low word < threshold, unsigned: compared signed after
+  // flipping the top bit of both sides (threshold 2^32: every pixel).
+  const bool all_drop = dropout_threshold_ > 0xFFFFFFFFULL;
+  const __m128i bias = _mm_set1_epi32(static_cast<int>(0x80000000u));
+  const __m128i thr = _mm_xor_si128(_mm_set1_epi32(static_cast<int>(static_cast<std::uint32_t>(dropout_threshold_))), bias);
+  for (int g = 0; g < kGroup; g += 8) {
+    const int c = col0 + g;
+    // w[k] = [lo, hi] of pixel c + k's word; h = the high halves, l the low.
+    const __m128 v01 = _mm_castsi128_ps(two_words(word(c + 0), word(c + 1)));
+    const __m128 v23 = _mm_castsi128_ps(two_words(word(c + 2), word(c + 3)));
+    const __m128 v45 = _mm_castsi128_ps(two_words(word(c + 4), word(c + 5)));
+    const __m128 v67 = _mm_castsi128_ps(two_words(word(c + 6), word(c + 7)));
+    const __m128 h0 = _mm_shuffle_ps(v01, v23, _MM_SHUFFLE(3, 1, 3, 1));  // hi of pixels 0..3
+    const __m128 h1 = _mm_shuffle_ps(v45, v67, _MM_SHUFFLE(3, 1, 3, 1));  // 4..7
+    const __m128i l0 = _mm_castps_si128(_mm_shuffle_ps(v01, v23, _MM_SHUFFLE(2, 0, 2, 0)));
+    const __m128i l1 = _mm_castps_si128(_mm_shuffle_ps(v45, v67, _MM_SHUFFLE(2, 0, 2, 0)));
+    const __m128i av = _mm_castps_si128(_mm_shuffle_ps(h0, h1, _MM_SHUFFLE(2, 0, 2, 0)));  // pixels 0, 2, 4, 6
+    const __m128i bv = _mm_castps_si128(_mm_shuffle_ps(h0, h1, _MM_SHUFFLE(3, 1, 3, 1)));  // 1, 3, 5, 7
+    __m128i k0 = _mm_cmplt_epi32(_mm_xor_si128(l0, bias), thr), k1 = _mm_cmplt_epi32(_mm_xor_si128(l1, bias), thr);
+    if (all_drop) k0 = k1 = _mm_set1_epi32(-1);
+    const __m128i ones = _mm_set1_epi32(-1);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keep + g), _mm_xor_si128(k0, ones));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(keep + g + 4), _mm_xor_si128(k1, ones));
+    __m128 n0, n1;
+    box_muller4(av, bv, n0, n1);
+    _mm_storeu_ps(normal + g, _mm_unpacklo_ps(n0, n1));
+    _mm_storeu_ps(normal + g + 4, _mm_unpackhi_ps(n0, n1));
+  }
+#else
+  for (int k = 0; k < kGroup; k += 2) {
+    const std::uint64_t w0 = word(col0 + k), w1 = word(col0 + k + 1);
+    keep[k] = (w0 & 0xFFFFFFFFULL) < dropout_threshold_ ? 0u : ~0u;
+    keep[k + 1] = (w1 & 0xFFFFFFFFULL) < dropout_threshold_ ? 0u : ~0u;
+    box_muller(static_cast<std::uint32_t>(w0 >> 32), static_cast<std::uint32_t>(w1 >> 32), normal[k], normal[k + 1]);
+  }
+#endif
 }
 
 DepthNoiseRow::DepthNoiseRow(const DepthNoise& noise, double fx, std::uint64_t frame_seed, int row)

@@ -5,11 +5,14 @@
 // plus random dropout of pixels (they read 0, "no return").
 //
 // Random numbers: the noise of pixel (col, row) of a frame is a pure
-// function of (frame_seed, row, col): the col-th output of SplitMix64 seeded
-// with derive_seed({frame_seed, purpose(kDepthNoise), row}). So it does not
-// depend on thread count or on the order pixels are processed in. The 64-bit
-// output's low 32 bits decide dropout, its high 32 bits give the normal
-// deviate by the inverse normal CDF (tails truncated at about 6.2 sigma).
+// function of (frame_seed, row, col): pixel col's 64-bit word is the col-th
+// output of SplitMix64 seeded with derive_seed({frame_seed,
+// purpose(kDepthNoise), row}). So it does not depend on thread count or on
+// the order pixels are processed in. A word's low 32 bits decide dropout;
+// the high 32 bits of the words of columns 2k and 2k + 1 give those two
+// pixels' normal deviates by Box-Muller (box_muller(); tails truncated at
+// 5.77 sigma), evaluated four pairs at a time in SSE2. (Until issue 13 the
+// high bits gave one deviate each by the inverse normal CDF: 3x the cost.)
 #include <cstdint>
 #include <string>
 
@@ -35,23 +38,13 @@ struct DepthNoise {
   static const char* kind_name(Kind kind);
 };
 
-/// Standard normal quantile (inverse CDF) for p in (0, 1): Acklam's rational
-/// approximation, relative error < 1.2e-9. Deterministic (no tables, only
-/// IEEE arithmetic, std::sqrt and std::log).
-double standard_normal_quantile(double p);
-
-namespace detail {
-/// The tails p < 0.02425 or p > 0.97575 of standard_normal_quantile.
-double normal_quantile_tail(double p);
-/// The central region 0.02425 <= p <= 0.97575 (inline: the hot path).
-inline double normal_quantile_central(double p) {
-  const double q = p - 0.5, r = q * q;
-  return (((((-3.969683028665376e+01 * r + 2.209460984245205e+02) * r - 2.759285104469687e+02) * r +
-            1.383577518672690e+02) * r - 3.066479806614716e+01) * r + 2.506628277459239e+00) * q /
-         (((((-5.447609879822406e+01 * r + 1.615858368580409e+02) * r - 1.556989798598866e+02) * r +
-            6.680131188771972e+01) * r - 1.328068155288572e+01) * r + 1.0);
-}
-}  // namespace detail
+/// Box-Muller: two independent standard normal deviates from two 32-bit
+/// random words, in float, by polynomial log, sin and cos (no libm: the same
+/// bits on every platform; the SSE2 path of DepthNoiseRow::draws computes
+/// exactly these operations). u1 = (2 (a >> 9) + 1) 2^-24 in (0, 1), so
+/// |n| <= sqrt(-2 ln 2^-24) = 5.77; the angle is (b >> 8) in 2^24 equal
+/// steps of a turn. n0 = sqrt(-2 ln u1) cos(angle), n1 = ... sin(angle).
+void box_muller(std::uint32_t a, std::uint32_t b, float& n0, float& n1);
 
 /// The noise of one image row of one frame (see the header comment).
 class DepthNoiseRow {
@@ -62,28 +55,41 @@ class DepthNoiseRow {
   double apply(double z, int col) const {
     if (!on_) return z;
     const PixelNoise p = pixel(col);
-    return p.dropout ? 0.0 : z + z * z * sigma_per_z2_ * p.normal;
+    return p.dropout ? 0.0 : z + z * z * sigma_per_z2_ * static_cast<double>(p.normal);
   }
 
   /// The draws of pixel `col`: apply(z, col) is 0 if `dropout`, else
   /// z + z^2 * sigma_per_z2() * normal.
   struct PixelNoise {
-    double normal;
+    float normal;
     bool dropout;
   };
+  /// One pixel's draws (the reference; the renderer uses draws()).
   PixelNoise pixel(int col) const {
-    // SplitMix64: output k of the stream seeded s is mix64(s + k * golden
-    // gamma) (mix64 adds the gamma once more itself).
-    const std::uint64_t r = mix64(row_seed_ + static_cast<std::uint64_t>(col) * 0x9e3779b97f4a7c15ULL);
-    const double u = (static_cast<double>(r >> 32) + 0.5) * 0x1.0p-32;  // in (0, 1)
-    const double n = (u >= 0.02425 && u <= 1.0 - 0.02425) ? detail::normal_quantile_central(u)
-                                                          : detail::normal_quantile_tail(u);
-    return {n, (r & 0xFFFFFFFFULL) < dropout_threshold_};
+    const int c0 = col & ~1;  // the Box-Muller pair (c0, c0 + 1)
+    const std::uint64_t w0 = word(c0), w1 = word(c0 + 1);
+    float n0, n1;
+    box_muller(static_cast<std::uint32_t>(w0 >> 32), static_cast<std::uint32_t>(w1 >> 32), n0, n1);
+    const std::uint64_t w = (col & 1) ? w1 : w0;
+    return {(col & 1) ? n1 : n0, (w & 0xFFFFFFFFULL) < dropout_threshold_};
   }
+  /// The draws of pixels [col0, col0 + kGroup) (col0 a multiple of kGroup):
+  /// normal[k] and keep[k] (0 if pixel col0 + k drops out, else ~0u), the
+  /// same values as pixel(col0 + k). SSE2 (x86-64) where available.
+  static constexpr int kGroup = 32;
+  void draws(int col0, float* normal, std::uint32_t* keep) const;
+
   /// sigma_disparity / (fx * baseline) [1/m]: sigma_z = z^2 * sigma_per_z2.
   double sigma_per_z2() const { return sigma_per_z2_; }
 
  private:
+  /// The 64-bit random word of pixel `col`: output `col` of SplitMix64 seeded
+  /// with the row seed (mix64 adds the golden gamma once more itself). Its
+  /// high 32 bits feed Box-Muller, its low 32 bits decide dropout.
+  std::uint64_t word(int col) const {
+    return mix64(row_seed_ + static_cast<std::uint64_t>(col) * 0x9e3779b97f4a7c15ULL);
+  }
+
   std::uint64_t row_seed_;
   bool on_;
   double sigma_per_z2_;     // sigma_disparity / (fx * baseline) [1/m]

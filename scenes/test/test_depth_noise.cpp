@@ -2,7 +2,9 @@
 // the normal quantile against the normal CDF, seeding.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -14,20 +16,77 @@
 namespace rappids {
 namespace {
 
-TEST(DepthNoise, QuantileInvertsTheNormalCdf) {
+// Box-Muller's deviates against N(0, 1): Kolmogorov-Smirnov on 2^20 pairs of
+// words from a SplitMix64 stream, the moments, the tails, and the pairs'
+// independence (the correlation of n0 and n1, and of n0^2 and n1^2).
+TEST(DepthNoise, BoxMullerIsStandardNormal) {
   auto cdf = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
-  for (double p : {1e-9, 1e-6, 1e-3, 0.01, 0.02425, 0.05, 0.2, 0.5, 0.7, 0.97575, 0.99, 0.999999}) {
-    const double x = standard_normal_quantile(p);
-    // The exact quantile by two Newton steps on the CDF from x.
-    double x_true = x;
-    for (int it = 0; it < 2; ++it)
-      x_true -= (cdf(x_true) - p) / (std::exp(-0.5 * x_true * x_true) / std::sqrt(2 * M_PI));
-    EXPECT_NEAR(x, x_true, 1.2e-9 * std::abs(x_true) + 1e-12) << p;  // Acklam: relative error < 1.15e-9
+  const int pairs = 1 << 20;
+  std::vector<double> n;
+  n.reserve(2 * pairs);
+  double s01 = 0, s0q = 0, s1q = 0, s0q1q = 0;
+  for (int i = 0; i < pairs; ++i) {
+    const std::uint64_t w = mix64(0x1234567ULL + static_cast<std::uint64_t>(i) * 0x9e3779b97f4a7c15ULL);
+    float n0, n1;
+    box_muller(static_cast<std::uint32_t>(w >> 32), static_cast<std::uint32_t>(w), n0, n1);
+    ASSERT_TRUE(std::isfinite(n0) && std::isfinite(n1));
+    ASSERT_LE(std::hypot(n0, n1), 5.78);
+    n.push_back(n0);
+    n.push_back(n1);
+    s01 += n0 * n1;
+    s0q += n0 * n0;
+    s1q += n1 * n1;
+    s0q1q += static_cast<double>(n0) * n0 * n1 * n1;
   }
-  for (int i = 1; i < 1000; ++i) {  // symmetric and increasing
-    const double p = i / 1000.0;
-    EXPECT_NEAR(standard_normal_quantile(p), -standard_normal_quantile(1 - p), 1e-8);
-    EXPECT_LT(standard_normal_quantile(p - 0.0005), standard_normal_quantile(p));
+  const double N = static_cast<double>(n.size());
+  double m1 = 0, m2 = 0, m4 = 0, tail3 = 0;
+  for (double x : n) {
+    m1 += x;
+    m2 += x * x;
+    m4 += x * x * x * x;
+    tail3 += std::abs(x) > 3.0;
+  }
+  m1 /= N, m2 /= N, m4 /= N;
+  EXPECT_NEAR(m1, 0.0, 5 / std::sqrt(N));
+  EXPECT_NEAR(m2, 1.0, 5 * std::sqrt(2 / N));
+  EXPECT_NEAR(m4, 3.0, 5 * std::sqrt(96 / N));
+  const double p3 = 2 * cdf(-3.0);
+  EXPECT_NEAR(tail3 / N, p3, 5 * std::sqrt(p3 / N));
+  std::sort(n.begin(), n.end());
+  double ks = 0;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const double F = cdf(n[i]);
+    ks = std::max({ks, std::abs(F - i / N), std::abs(F - (i + 1) / N)});
+  }
+  EXPECT_LT(ks * std::sqrt(N), 1.95);  // the KS statistic's 0.1 % critical value
+  const double P = pairs;
+  EXPECT_LT(std::abs(s01 / P), 5 / std::sqrt(P));                              // E[n0 n1] = 0
+  EXPECT_NEAR(s0q1q / P - (s0q / P) * (s1q / P), 0.0, 5 * std::sqrt(8 / P));  // cov(n0^2, n1^2) = 0
+}
+
+// The SSE2 groups of draws() give the same bits as the scalar pixel().
+TEST(DepthNoise, GroupDrawsEqualPixelDraws) {
+  DepthNoise noise;
+  noise.kind = DepthNoise::Kind::kStereo;
+  noise.dropout_probability = 0.2;
+  for (std::uint64_t seed : {1ULL, 99ULL, 0xdeadbeefULL}) {
+    for (int row : {0, 7, 479}) {
+      const DepthNoiseRow nr(noise, 386.0, seed, row);
+      int drops = 0;
+      for (int c0 = 0; c0 < 4096; c0 += DepthNoiseRow::kGroup) {
+        float normal[DepthNoiseRow::kGroup];
+        std::uint32_t keep[DepthNoiseRow::kGroup];
+        nr.draws(c0, normal, keep);
+        for (int k = 0; k < DepthNoiseRow::kGroup; ++k) {
+          const DepthNoiseRow::PixelNoise p = nr.pixel(c0 + k);
+          ASSERT_EQ(std::memcmp(&normal[k], &p.normal, sizeof(float)), 0) << seed << " " << row << " " << c0 + k;
+          ASSERT_EQ(keep[k] == 0, p.dropout);
+          ASSERT_TRUE(keep[k] == 0 || keep[k] == ~0u);
+          drops += p.dropout;
+        }
+      }
+      EXPECT_NEAR(drops / 4096.0, 0.2, 5 * std::sqrt(0.2 * 0.8 / 4096));
+    }
   }
 }
 

@@ -52,7 +52,7 @@ std::optional<EndDecision> EndConditions::diverged(const RigidBodyState& x, doub
 
 std::optional<EndDecision> EndConditions::collision(const Eigen::Vector3d& p_prev, double t_prev,
                                                     const RigidBodyState& x, double t) const {
-  const std::optional<double> s_hit = world_.truth.first_contact_segment(p_prev, x.p_W, set_.physical_radius_m);
+  const std::optional<double> s_hit = contact_.first_contact_segment(p_prev, x.p_W, set_.physical_radius_m);
   if (!s_hit) return std::nullopt;
   Contact c;
   c.t_s = t_prev + *s_hit * (t - t_prev);

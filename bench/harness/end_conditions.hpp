@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "bench/harness/contact_monitor.hpp"
 #include "bench/harness/episode_config.hpp"
 #include "bench/harness/episode_observer.hpp"
 #include "bench/harness/world.hpp"
@@ -28,7 +29,8 @@ struct EndDecision {
 class EndConditions {
  public:
   /// `world` and `settings` must outlive this object.
-  EndConditions(const World& world, const EpisodeSettings& settings) : world_(world), set_(settings) {}
+  EndConditions(const World& world, const EpisodeSettings& settings)
+      : world_(world), set_(settings), contact_(world.truth) {}
 
   /// After a physics substep: the state is non-finite, flipped (body z
   /// pointing down), beyond the mission area plus bounds_margin_m, more than
@@ -51,6 +53,8 @@ class EndConditions {
   const World& world_;
   const EpisodeSettings& set_;
   double first_in_goal_s_ = std::numeric_limits<double>::quiet_NaN();
+  /// collision()'s queries (state that does not change its answers).
+  mutable ContactMonitor contact_;
 };
 
 }  // namespace rappids

@@ -37,7 +37,7 @@ void EpisodeMetrics::on_physics_step(const PhysicsStepEvent& e) {
   path_length_ += (x.p_W - e.p_prev_W).norm();
   max_speed_ = std::max(max_speed_, x.v_W.norm());
   max_abs_v_ = max_abs_v_.cwiseMax(x.v_W.cwiseAbs());
-  min_clearance_ = std::min(min_clearance_, truth_.clearance_to_trees(x.p_W));
+  min_clearance_.add(x.p_W);
 }
 
 void EpisodeMetrics::fill(EpisodeRecord& rec, double end_t) {
@@ -45,7 +45,7 @@ void EpisodeMetrics::fill(EpisodeRecord& rec, double end_t) {
   rec.mean_speed_mps = end_t > 0 ? path_length_ / end_t : 0.0;
   rec.max_speed_mps = max_speed_;
   rec.max_abs_v_W = max_abs_v_;
-  rec.min_clearance_m = min_clearance_;
+  rec.min_clearance_m = min_clearance_.min_clearance();
   rec.tracking_error_mean_m = track_err_n_ > 0 ? track_err_sum_ / track_err_n_ : 0.0;
   rec.tracking_error_max_m = track_err_max_;
   rec.squared_jerk_integral = jerk_sq_;

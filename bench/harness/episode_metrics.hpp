@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "bench/harness/contact_monitor.hpp"
 #include "bench/harness/episode_observer.hpp"
 #include "metrics/records.hpp"
 #include "scenes/ground_truth.hpp"
@@ -21,7 +22,7 @@ class EpisodeMetrics : public EpisodeObserver {
   /// with `record_frames` every frame record is kept, else only the totals
   /// the record summarises.
   EpisodeMetrics(const GroundTruth& truth, double control_dt_s, bool record_frames)
-      : truth_(truth), control_dt_s_(control_dt_s), record_frames_(record_frames) {}
+      : control_dt_s_(control_dt_s), record_frames_(record_frames), min_clearance_(truth) {}
 
   void on_frame(const FrameEvent& e) override;
   void on_control(const ControlEvent& e) override;
@@ -32,16 +33,15 @@ class EpisodeMetrics : public EpisodeObserver {
   void fill(EpisodeRecord& rec, double end_t);
 
  private:
-  static constexpr double kInf = std::numeric_limits<double>::infinity();
-  const GroundTruth& truth_;
   double control_dt_s_;
   bool record_frames_;
+  MinClearanceTracker min_clearance_;  // over the substeps' end points
 
   std::vector<FrameRecord> frames_;  // all frames, or the planned ones when frames are not recorded
   StatusCounts status_totals_;       // when frames are not recorded
   std::uint64_t frames_planned_ = 0, frames_without_trajectory_ = 0;
   PlannerStageTimes planner_stages_;
-  double path_length_ = 0, max_speed_ = 0, min_clearance_ = kInf;
+  double path_length_ = 0, max_speed_ = 0;
   Eigen::Vector3d max_abs_v_ = Eigen::Vector3d::Zero();
   double track_err_sum_ = 0, track_err_max_ = 0, jerk_sq_ = 0, utility_sum_ = 0;
   long track_err_n_ = 0, utility_n_ = 0;

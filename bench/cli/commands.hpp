@@ -17,6 +17,7 @@ void add_fly_command(CLI::App& app, const std::string& command_line);    // cmd_
 void add_run_commands(CLI::App& app, const std::string& command_line);   // cmd_run.cpp: run, merge, report
 void add_check_command(CLI::App& app, const std::string& command_line);  // cmd_check.cpp: the RAPPIDS Monte-Carlo tests
 void add_replay_command(CLI::App& app, const std::string& command_line);  // cmd_replay.cpp: rerun suite episodes, compare
+void add_gallery_command(CLI::App& app, const std::string& command_line);  // cmd_gallery.cpp: replay failures to plot
 
 /// Option check: a given value must not be empty (`--out ""` is an error,
 /// not the default).

@@ -7,13 +7,15 @@
 namespace rappids {
 
 EpisodeOutput run_suite_episode(const Suite& suite, const SuiteEpisode& e, const StrategyRegistry& registry,
-                                bool force_frames) {
+                                bool force_frames, const std::vector<EpisodeObserver*>& observers) {
   const EpisodeIdentity id = suite.identity(e);
   const EmbreeDevice device;  // one per episode: devices are not shared across threads
   const World world(generate_forest(suite.spec_for(e.scene_set_index), e.scene_seed), device);
   EpisodeConfig config = suite.config_for(e.variant_index, e.scene_set_index);
   if (force_frames) config.settings.record_frames = true;
-  return run_episode(world, config, id, registry);
+  EpisodeOptions options;
+  options.observers = observers;
+  return run_episode(world, config, id, registry, options);
 }
 
 nlohmann::json suite_episode_error_record(const Suite& suite, const SuiteEpisode& e, const std::string& message) {

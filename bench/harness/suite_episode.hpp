@@ -3,6 +3,7 @@
 // code path shared by the suite runner (suite_run.cpp) and `replay`, so that
 // a replayed episode cannot drift from the recorded one.
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -17,9 +18,11 @@ namespace rappids {
 /// suite.config_for(variant, scene set), suite.identity(e). With
 /// `force_frames` the per-frame records are kept even if the suite's
 /// record_frames is false (nothing else changes: the record's totals are
-/// the same either way). Throws what run_episode throws.
+/// the same either way). `observers` watch the flight (EpisodeOptions;
+/// they cannot change it: `gallery` attaches one). Throws what run_episode
+/// throws.
 EpisodeOutput run_suite_episode(const Suite& suite, const SuiteEpisode& e, const StrategyRegistry& registry,
-                                bool force_frames = false);
+                                bool force_frames = false, const std::vector<EpisodeObserver*>& observers = {});
 
 /// The record (JSON, without "key") of episode `e` whose run threw `message`:
 /// its identity, end "error" and the message.

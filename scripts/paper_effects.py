@@ -16,7 +16,11 @@ p; and the same for collision-free. A third table pools the scene sets and
 gives the mean paired difference of continuous per-episode metrics (tracking
 error, time to goal where both reached, minimum clearance, max per-axis
 speed, planner CPU latency p50) with a normal 95 % interval (mean +-
-1.96 sd / sqrt(n)). Reads episodes.jsonl or .jsonl.gz and
+1.96 sd / sqrt(n)). When the records carry end causes (schema v2), a last
+table says which causes each change moves: per scene set and over all of
+them, the paired episodes' cause counts of A minus those of B, as
+"+5 outside-fov, -3 stuck" (largest change first; the wording of the C++
+tables' "causes moved (A - B)" column). Reads episodes.jsonl or .jsonl.gz and
 run.json; scipy for the binomial test. Writes Markdown to OUT.md (default stdout).
 """
 import json
@@ -108,6 +112,28 @@ def paired_mean(by_key, a, b, value, reached_only):
     return "%+.3g [%+.3g, %+.3g] (n = %d)" % (m, m - h, m + h, len(diffs))
 
 
+def paired_causes(by_key, a, b, scene_set=None):
+    """The cause counts of A and of B over the episodes both flew (in
+    `scene_set`, or all sets if None): ({cause: n}, {cause: n}, pairs)."""
+    ca, cb, n = {}, {}, 0
+    for (va, s, seed, ep), ra in by_key.items():
+        if va != a or (scene_set is not None and s != scene_set):
+            continue
+        rb = by_key.get((b, s, seed, ep))
+        if rb is None:
+            continue
+        n += 1
+        x, y = rappids_records.cause_of(ra), rappids_records.cause_of(rb)
+        ca[x] = ca.get(x, 0) + 1
+        cb[y] = cb.get(y, 0) + 1
+    return ca, cb, n
+
+
+def causes_cell(by_key, a, b, scene_set=None):
+    ca, cb, n = paired_causes(by_key, a, b, scene_set)
+    return "n/a" if n == 0 else rappids_records.causes_moved(ca, cb)
+
+
 def main():
     if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
@@ -148,6 +174,18 @@ def main():
         out.append("| %s | %s | %s | " % (title, a, b) +
                    " | ".join(paired_mean(by_key, a, b, f, both) for _, f, both in CONTINUOUS) + " |")
     out.append("")
+    if any(rappids_records.cause_of(r) != "unknown" for r in rows):
+        out.append("### End causes moved (A - B, paired episodes)\n")
+        out.append("Cells: the paired episodes' end-cause counts of A minus those of B, largest change first "
+                   "(causes: docs/DESIGN.md, \"End causes\").\n")
+        out.append("| change | A | B | " + " | ".join("%s (%s/m²)" % (s, density[s]) for s in sets) +
+                   " | all scene sets |")
+        out.append("| :--- | :--- | :--- | " + " | ".join("---:" for _ in sets) + " | ---: |")
+        for title, a, b in comparisons:
+            out.append("| %s | %s | %s | " % (title, a, b) +
+                       " | ".join(causes_cell(by_key, a, b, s) for s in sets) +
+                       " | %s |" % causes_cell(by_key, a, b))
+        out.append("")
     text = "\n".join(out) + "\n"
     if len(sys.argv) == 3:
         with open(sys.argv[2], "w") as f:

@@ -12,6 +12,10 @@ latency.png             planner latency (thread CPU time per planned frame)
                         per variant: from frames.csv.gz when the run kept its
                         frames, else the per-episode p50 and p99 from the
                         episode records (episodes.jsonl or episodes.jsonl.gz)
+causes.png              end causes per variant, one panel per scene set (by
+                        density): stacked bars of the share of episodes per
+                        cause (summary.json's causes; from the records for
+                        older summaries; "unknown" = v1 records)
 Figures go to OUT_DIR (default RUN_DIR).
 Uses Debian's python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
@@ -139,6 +143,68 @@ def plot_latency(d, out, run, summary):
     plt.close(fig)
 
 
+# Colours of the causes: collisions reds/oranges, timeouts blues, diverged
+# purples, the rest greys; reached is not drawn (the bars' gap to 100 %).
+CAUSE_COLOURS = {
+    "near-unchecked": "#67000d", "outside-fov": "#cb181d", "occluded": "#fb6a4a", "never-observed": "#fcbba1",
+    "tracking": "#f16913", "checker-miss": "#000000", "ground": "#8c510a", "holding": "#dfc27d",
+    "unexplained": "#ff00ff", "stuck": "#08519c", "loitering": "#4292c6", "slow": "#9ecae1",
+    "flipped": "#3f007d", "out-of-bounds-x": "#6a51a3", "out-of-bounds-y": "#807dba", "below-ground": "#9e9ac8",
+    "above-ceiling": "#cbc9e2", "non-finite": "#54278f", "error": "#525252", "unknown": "#bdbdbd",
+}
+
+
+def cause_counts(d, summary):
+    """{(variant, scene set): {cause: count}} and {(variant, scene set): n}."""
+    counts, n = {}, {}
+    groups = summary.get("groups", [])
+    if groups and all("causes" in g for g in groups):
+        for g in groups:
+            counts[(g["variant"], g["scene_set"])] = dict(g["causes"])
+            n[(g["variant"], g["scene_set"])] = g["n"]
+        return counts, n
+    for r in episode_records(d):
+        k = (r["variant"], r["scene_set"])
+        c = counts.setdefault(k, {})
+        cause = rappids_records.cause_of(r)
+        c[cause] = c.get(cause, 0) + 1
+        n[k] = n.get(k, 0) + 1
+    return counts, n
+
+
+def plot_causes(d, out, run, summary):
+    counts, n = cause_counts(d, summary)
+    if not counts:
+        return False
+    density = scene_set_density(run)
+    sets = sorted({s for _, s in counts}, key=lambda s: (density.get(s) is None, density.get(s) or 0, s))
+    variants = sorted({v for v, _ in counts})
+    order = [c for c in rappids_records.CAUSE_ORDER if c != "reached"]
+    order += sorted({c for cs in counts.values() for c in cs} - set(order) - {"reached"})
+    present = [c for c in order if any(cs.get(c, 0) for cs in counts.values())]
+    fig, axes = plt.subplots(1, len(sets), figsize=(max(6, (0.35 * len(variants) + 1) * len(sets)), 4.5),
+                             sharey=True, squeeze=False)
+    x = np.arange(len(variants))
+    for ax, s in zip(axes[0], sets):
+        bottom = np.zeros(len(variants))
+        for c in present:
+            share = np.array([100.0 * counts.get((v, s), {}).get(c, 0) / max(1, n.get((v, s), 0)) for v in variants])
+            ax.bar(x, share, bottom=bottom, color=CAUSE_COLOURS.get(c, "#969696"), label=c, width=0.8)
+            bottom += share
+        ax.set_xticks(x, variants)
+        ax.tick_params(axis="x", rotation=70, labelsize=6)
+        ax.set_ylim(0, 100)
+        ax.set_title("%s (%s trees/m²)" % (s, density.get(s, "?")), fontsize=9)
+        ax.grid(alpha=0.3, axis="y")
+    axes[0][0].set_ylabel("% of episodes (the rest reached the goal)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    fig.legend(handles, labels, fontsize=7, loc="upper center", ncol=min(len(present), 8), bbox_to_anchor=(0.5, 1.06))
+    footer(fig, run)
+    fig.savefig(os.path.join(out, "causes.png"), dpi=150, bbox_inches="tight")
+    plt.close(fig)
+    return True
+
+
 def main():
     if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
@@ -151,7 +217,10 @@ def main():
         summary = json.load(f)
     plot_rates(d, out, run, summary)
     plot_latency(d, out, run, summary)
-    print("plot_suite: wrote success_vs_density.png, latency.png to", out)
+    wrote = "success_vs_density.png, latency.png"
+    if plot_causes(d, out, run, summary):
+        wrote += ", causes.png"
+    print("plot_suite: wrote", wrote, "to", out)
 
 
 if __name__ == "__main__":

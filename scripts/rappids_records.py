@@ -14,6 +14,22 @@ import json
 import os
 
 RECORD_TIMING_FIELDS = ("latency_cpu_s", "planner_stage_wall_s")
+
+# The end causes in the order of kAllEndCauses (metrics/end_cause.hpp), each
+# with the end it belongs to (None: "unknown", the cause of v1 records).
+# scripts/test_gallery_scripts.py checks this list against metrics/end_cause.cpp.
+END_CAUSES = (
+    ("reached", "reached"),
+    ("near-unchecked", "collision"), ("outside-fov", "collision"), ("occluded", "collision"),
+    ("never-observed", "collision"), ("tracking", "collision"), ("checker-miss", "collision"),
+    ("ground", "collision"), ("holding", "collision"), ("unexplained", "collision"),
+    ("stuck", "timeout"), ("loitering", "timeout"), ("slow", "timeout"),
+    ("flipped", "diverged"), ("out-of-bounds-x", "diverged"), ("out-of-bounds-y", "diverged"),
+    ("below-ground", "diverged"), ("above-ceiling", "diverged"), ("non-finite", "diverged"),
+    ("error", "error"),
+    ("unknown", None),
+)
+CAUSE_ORDER = tuple(name for name, _ in END_CAUSES)
 FRAME_TIMING_FIELDS = ("latency_cpu_s", "latency_wall_s")
 
 
@@ -83,3 +99,22 @@ def deterministic_view(record):
         r["frames"] = [{k: v for k, v in f.items() if k not in FRAME_TIMING_FIELDS}
                        if isinstance(f, dict) else f for f in r["frames"]]
     return r
+
+
+def cause_of(record):
+    """The record's end cause; "unknown" for v1 records (no "cause")."""
+    c = record.get("cause")
+    return c if isinstance(c, str) else "unknown"
+
+
+def causes_moved(counts_a, counts_b):
+    """"+5 outside-fov, -3 stuck": the end causes (all but "reached") whose
+    counts differ between A and B, largest change first, ties in cause order;
+    "none" if none. The same text as the C++ tables' "causes moved (A - B)"
+    column (metrics/report_tables.cpp, causes_moved). Causes not in
+    CAUSE_ORDER come after the known ones, by name."""
+    names = [c for c in CAUSE_ORDER] + sorted((set(counts_a) | set(counts_b)) - set(CAUSE_ORDER))
+    moved = [(counts_a.get(c, 0) - counts_b.get(c, 0), i, c) for i, c in enumerate(names) if c != "reached"]
+    moved = [m for m in moved if m[0] != 0]
+    moved.sort(key=lambda m: (-abs(m[0]), m[1]))
+    return ", ".join("%+d %s" % (d, c) for d, _, c in moved) if moved else "none"

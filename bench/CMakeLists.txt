@@ -38,10 +38,12 @@ rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
                      LIBS rappids_harness
                      INTEGRATION "Cli*:Replay.*:ReplayFrames.*:*ThroughTheBinary:SuiteRun*:RunIntegrity.*")
 
-# The nightly regression comparator's own tests, and paper_effects.py's (scipy).
+# The nightly regression comparator's own tests, paper_effects.py's (scipy), and
+# those of the cause reports and the failure gallery's plots (matplotlib).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)
 add_test(NAME paper_effects COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_paper_effects.py)
-set_tests_properties(nightly_compare paper_effects PROPERTIES LABELS unit)
+add_test(NAME gallery_scripts COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_gallery_scripts.py)
+set_tests_properties(nightly_compare paper_effects gallery_scripts PROPERTIES LABELS unit)
 
 # CI's reproducibility check of the committed paper results: replay a spread
 # sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded

@@ -58,6 +58,15 @@ def border_arrow(width, height, cx, cy, du, dv, length=0.25):
     return tail, head
 
 
+def read_depth_m(path):
+    """A depth PNG written by the gallery (16-bit, mm) in metres, NaN where
+    there is no return (0)."""
+    raw = np.asarray(mpimg.imread(path), dtype=float)  # 16-bit samples scaled to [0, 1]
+    depth = np.round(raw * 65535.0) * 1e-3
+    depth[depth <= 0] = np.nan
+    return depth
+
+
 def contact_in_camera(frame, surface_W):
     """The contact's surface point in the camera the frame was rendered at [m]."""
     R = np.array(frame["camera_W"]["R"], dtype=float)
@@ -164,9 +173,7 @@ def draw_image(ax, doc, gallery_dir):
         return
     K = frame["intrinsics"]
     W, H = K["width"], K["height"]
-    depth = mpimg.imread(os.path.join(gallery_dir, frame["depth_png"]))  # 16-bit PNG read as [0, 1]
-    depth_m = np.asarray(depth, dtype=float) * 65.535
-    depth_m[depth_m <= 0] = np.nan
+    depth_m = read_depth_m(os.path.join(gallery_dir, frame["depth_png"]))
     im = ax.imshow(depth_m, cmap="viridis_r", vmin=0, vmax=K["max_range"], extent=(0, W, H, 0),
                    interpolation="nearest")
     plt.colorbar(im, ax=ax, fraction=0.035, label="depth [m] (white: no return)")

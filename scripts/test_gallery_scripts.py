@@ -1,0 +1,243 @@
+#!/usr/bin/python3
+"""Tests of the Python side of issue 10's reports: the end-cause list shared by
+the scripts (rappids_records.END_CAUSES against metrics/end_cause.cpp), the
+"causes moved" wording (as metrics/report_tables.cpp writes it), the causes
+table of scripts/paper_effects.py on synthetic paired records, the causes
+stacked bars of scripts/plot_suite.py, and scripts/plot_gallery.py: the
+border arrow against brute force, the depth PNG's scale, and a whole gallery
+drawn from a synthetic episode."""
+
+import importlib.util
+import json
+import math
+import os
+import random
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+import rappids_records  # noqa: E402
+
+
+def load(name):
+    spec = importlib.util.spec_from_file_location(name, os.path.join(HERE, name + ".py"))
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+plot_gallery = load("plot_gallery")
+plot_suite = load("plot_suite")
+
+
+class CauseListTest(unittest.TestCase):
+    def test_matches_the_cpp_list_in_order_with_ends(self):
+        with open(os.path.join(ROOT, "metrics", "end_cause.cpp")) as f:
+            text = f.read()
+        table = text[text.index("kCauseNames[]"):]
+        table = table[:table.index("};")]
+        rows = re.findall(r'\{EndCause::k\w+, "([a-z-]+)", (?:EpisodeEnd::k(\w+)|std::nullopt)\}', table)
+        cpp = [(name, end.lower() if end else None) for name, end in rows]
+        self.assertGreater(len(cpp), 15)
+        self.assertEqual(list(rappids_records.END_CAUSES), cpp)
+
+    def test_cause_of_v1_records_is_unknown(self):
+        self.assertEqual(rappids_records.cause_of({"end": "collision"}), "unknown")
+        self.assertEqual(rappids_records.cause_of({"cause": "stuck"}), "stuck")
+
+
+class CausesMovedTest(unittest.TestCase):
+    def test_wording_of_the_cpp_tables(self):
+        cm = rappids_records.causes_moved
+        # report_tables.cpp's own example: "+5 outside-fov, -3 stuck".
+        self.assertEqual(cm({"outside-fov": 5, "stuck": 1, "reached": 2}, {"stuck": 4, "reached": 9}),
+                         "+5 outside-fov, -3 stuck")
+        # ties in cause order (near-unchecked before stuck), whatever the dict order
+        self.assertEqual(cm({"stuck": 1, "near-unchecked": 1}, {}), "+1 near-unchecked, +1 stuck")
+        self.assertEqual(cm({"reached": 3}, {"reached": 1}), "none")
+        self.assertEqual(cm({"stuck": 2}, {"stuck": 2}), "none")
+        self.assertEqual(cm({}, {"unknown": 2, "flipped": 2}), "-2 flipped, -2 unknown")
+
+
+def write_run(d, records, sets=(("rho0.1", 0.1),)):
+    os.makedirs(d, exist_ok=True)
+    run = {"suite": {"suite": "t", "scene_sets": [{"name": n, "spec": {"density": rho}} for n, rho in sets]},
+           "provenance": {"git_commit": "test"}}
+    with open(os.path.join(d, "run.json"), "w") as f:
+        json.dump(run, f)
+    with open(os.path.join(d, "episodes.jsonl"), "w") as f:
+        for r in records:
+            f.write(json.dumps(r) + "\n")
+
+
+def rec(variant, seed, end, cause=None, scene_set="rho0.1"):
+    r = {"key": "%s/s%d/e0/%s" % (scene_set, seed, variant), "variant": variant, "scene_set": scene_set,
+         "scene_seed": seed, "episode": 0, "end": end, "time_to_goal_s": 10.0 if end == "reached" else None,
+         "tracking_error_mean_m": 0.05, "min_clearance_m": 0.5, "max_abs_v_W": [3, 1, 1],
+         "latency_cpu_s": {"p50": 0.001}, "end_time_s": 10.0}
+    if cause is not None:
+        r["cause"] = cause
+    return r
+
+
+class PaperEffectsCausesTest(unittest.TestCase):
+    def run_effects(self, records):
+        with tempfile.TemporaryDirectory() as tmp:
+            write_run(tmp, records)
+            out = subprocess.run(["/usr/bin/python3", os.path.join(HERE, "paper_effects.py"), tmp],
+                                 check=True, capture_output=True, text=True, timeout=120).stdout
+        return out
+
+    def test_causes_moved_by_a_change_from_paired_episodes(self):
+        rows = []
+        # paper-fov-margin vs paper on 6 seeds: paper reaches on 0-3, stuck on 4-5; without the
+        # margin: outside-fov on 0-2, reached 3, stuck 4; seed 5 flown by paper only (unpaired).
+        paper = ["reached"] * 4 + ["stuck", "stuck"]
+        nomargin = ["outside-fov"] * 3 + ["reached", "stuck"]
+        end = {"reached": "reached", "stuck": "timeout", "outside-fov": "collision"}
+        for s, c in enumerate(paper):
+            rows.append(rec("paper", s, end[c], c))
+        for s, c in enumerate(nomargin):
+            rows.append(rec("paper-fov-margin", s, end[c], c))
+        out = self.run_effects(rows)
+        self.assertIn("### End causes moved (A - B, paired episodes)", out)
+        line = [l for l in out.splitlines() if l.startswith("| fov-margin removed from paper")][-1]
+        # A = paper, B = paper-fov-margin over seeds 0-4: stuck 1 vs 1, outside-fov 0 vs 3.
+        self.assertEqual(line, "| fov-margin removed from paper | paper | paper-fov-margin | "
+                               "-3 outside-fov | -3 outside-fov |")
+
+    def test_no_causes_table_for_v1_records(self):
+        rows = [rec("paper", s, "reached") for s in range(3)] + [rec("paper-fov-margin", s, "collision")
+                                                                  for s in range(3)]
+        self.assertNotIn("End causes moved", self.run_effects(rows))
+
+
+class PlotSuiteCausesTest(unittest.TestCase):
+    def test_counts_from_summary_or_records_and_plot(self):
+        records = [rec("paper", 1, "timeout", "stuck"), rec("paper", 2, "reached", "reached"),
+                   rec("rappids", 1, "collision")]
+        with tempfile.TemporaryDirectory() as tmp:
+            write_run(tmp, records)
+            counts, n = plot_suite.cause_counts(tmp, {"groups": [{"variant": "paper", "scene_set": "rho0.1"}]})
+            self.assertEqual(counts, {("paper", "rho0.1"): {"stuck": 1, "reached": 1},
+                                      ("rappids", "rho0.1"): {"unknown": 1}})
+            self.assertEqual(n, {("paper", "rho0.1"): 2, ("rappids", "rho0.1"): 1})
+            summary = {"groups": [{"variant": "paper", "scene_set": "rho0.1", "n": 4,
+                                   "causes": {"stuck": 3, "reached": 1}}]}
+            counts, n = plot_suite.cause_counts(tmp, summary)
+            self.assertEqual(counts, {("paper", "rho0.1"): {"stuck": 3, "reached": 1}})
+            with open(os.path.join(tmp, "run.json")) as f:
+                run = json.load(f)
+            self.assertTrue(plot_suite.plot_causes(tmp, tmp, run, summary))
+            self.assertGreater(os.path.getsize(os.path.join(tmp, "causes.png")), 1000)
+
+
+class BorderArrowTest(unittest.TestCase):
+    def test_head_on_the_border_along_the_direction(self):
+        rnd = random.Random(5)
+        for _ in range(2000):
+            W, H = rnd.choice([(320, 240), (640, 480), (100, 300)])
+            cx, cy = rnd.uniform(0.2, 0.8) * W, rnd.uniform(0.2, 0.8) * H
+            a = rnd.uniform(-math.pi, math.pi)
+            du, dv = math.cos(a) * rnd.uniform(0.1, 900), math.sin(a) * rnd.uniform(0.1, 900)
+            (tx, ty), (hx, hy) = plot_gallery.border_arrow(W, H, cx, cy, du, dv)
+            # on the border, inside the closed image
+            self.assertTrue(-1e-9 <= hx <= W + 1e-9 and -1e-9 <= hy <= H + 1e-9)
+            self.assertAlmostEqual(min(hx, W - hx, hy, H - hy), 0.0, delta=1e-9)
+            # along the direction from the principal point (brute force: the
+            # farthest in-image point of the ray, by stepping)
+            self.assertAlmostEqual((hx - cx) * dv - (hy - cy) * du, 0.0, delta=1e-6 * (W + H) * math.hypot(du, dv))
+            self.assertGreater((hx - cx) * du + (hy - cy) * dv, 0)
+            n = math.hypot(du, dv)
+            step, t = 0.01, 0.0
+            while 0 <= cx + (t + step) * du / n <= W and 0 <= cy + (t + step) * dv / n <= H:
+                t += step
+            self.assertAlmostEqual(math.hypot(hx - cx, hy - cy), t, delta=0.011)
+            # the tail on the same ray, inside
+            self.assertAlmostEqual(math.hypot(tx - cx, ty - cy), 0.75 * t, delta=0.011)
+        self.assertIsNone(plot_gallery.border_arrow(320, 240, 160, 120, 0, 0))
+
+
+def write_png16(path, mm):
+    from PIL import Image
+    Image.fromarray(np.asarray(mm, dtype=np.uint16)).save(path)
+
+
+class PlotGalleryTest(unittest.TestCase):
+    def test_depth_png_in_metres(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            mm = np.array([[0, 1, 1234], [65535, 100, 9999]], dtype=np.uint16)
+            p = os.path.join(tmp, "d.png")
+            write_png16(p, mm)
+            d = plot_gallery.read_depth_m(p)
+            self.assertTrue(np.isnan(d[0, 0]))
+            np.testing.assert_allclose(d[~np.isnan(d)], mm[mm > 0] * 1e-3, rtol=0, atol=1e-12)
+
+    def test_draws_a_gallery_and_writes_its_index(self):
+        W, H, fx, cx, cy = 80, 60, 50.0, 40.0, 30.0
+        # Camera at the origin looking along +x (C: x right = -y_W, y down = -z_W, z forward = +x_W).
+        R = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
+        surface = [3.0, 4.0, 1.0]  # outside the image to the left
+        q = np.array(R).T @ np.array(surface)
+        traj = [[0.1 * k, cx + fx * 0.0, cy, 0.5 * k] for k in range(1, 8)]
+        doc = {
+            "key": "rho0.1/s1/e0/paper", "variant": "paper", "scene_set": "rho0.1", "density": 0.1,
+            "end": "collision", "cause": "outside-fov", "end_time_s": 4.2, "end_message": "",
+            "record": {"collision": {"surface": "tree", "contact_W": surface, "frame": 3, "since_plan_s": 0.4,
+                                     "pixel": [cx + fx * q[0] / q[2], cy + fx * q[1] / q[2]],
+                                     "outside_px": 12.0, "depth_m": q[2], "image_depth_m": None,
+                                     "planned_depth_m": 2.0, "tracking_error_m": 0.05, "tracking_margin_m": 0.3,
+                                     "certified_clearance_m": 0.7, "oracle_free": True, "ground_reason": ""}},
+            "forest": {"cones": [[3, 4.3, 0, 3, 4.3, 8, 0.2, 0.1], [2, -3, 2, 3, -2, 2.5, 0.05, 0.02]],
+                       "spheres": [[5, 1, 0.5, 0.5]]},
+            "physical_radius_m": 0.3, "start_W": [-5, 0, 1], "goal_W": [20, 0, 1],
+            "path_W": [[0.1 * k, -5 + 0.8 * k, 0.4 * k, 1.0] for k in range(12)],
+            "contact": {"t_s": 4.2, "body_W": [2.8, 3.8, 1.0], "surface_W": surface},
+            "tracked": {"frame": 3, "t0_s": 3.8, "duration_s": 1.0, "body_W": [[3.8, 0, 0, 1], [4.8, 3, 4, 1]]},
+            "frame": {"index": 3, "certified": True, "t_s": 3.8, "image_t_s": 3.8, "depth_png": "ep.depth.png",
+                      "intrinsics": {"width": W, "height": H, "fx": fx, "fy": fx, "cx": cx, "cy": cy,
+                                     "max_range": 10.0},
+                      "min_check_distance": 1.0, "planning_radius": 0.6,
+                      "camera_W": {"p": [0, 0, 0], "R": R}, "trajectory_px": [[0.0, None, None, 0.0]] + traj,
+                      "contact_px": {"u": cx + fx * q[0] / q[2], "v": cy + fx * q[1] / q[2], "z": q[2],
+                                     "outside_px": 12.0}},
+            "replay": {"match": True},
+        }
+        index = {"run_dir": "somewhere", "suite": "t", "per_cause": 3, "selection_rule": "the rule",
+                 "cells": [{"variant": "paper", "end": "collision", "cause": "outside-fov", "count": 5,
+                            "keys": [doc["key"]]}],
+                 "episodes": [{"key": doc["key"], "variant": "paper", "scene_set": "rho0.1", "end": "collision",
+                               "cause": "outside-fov", "file": "ep.json", "replay_match": True}]}
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "gallery.json"), "w") as f:
+                json.dump(index, f)
+            with open(os.path.join(tmp, "ep.json"), "w") as f:
+                json.dump(doc, f)
+            write_png16(os.path.join(tmp, "ep.depth.png"), np.full((H, W), 4000, dtype=np.uint16))
+            subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gallery.py"), tmp], check=True,
+                           capture_output=True, timeout=120)
+            with open(os.path.join(tmp, "index.md")) as f:
+                md = f.read()
+            self.assertGreater(os.path.getsize(os.path.join(tmp, "ep.png")), 5000)
+        self.assertIn("| paper | collision | outside-fov | 5 | 1 |", md)
+        self.assertIn("## paper: outside-fov (`rho0.1/s1/e0/paper`)", md)
+        self.assertIn("12 px outside the image", md)
+        self.assertIn("![rho0.1/s1/e0/paper](ep.png)", md)
+
+    def test_refuses_a_directory_without_gallery(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gallery.py"), tmp],
+                               capture_output=True, text=True, timeout=60)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("not a gallery", r.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()

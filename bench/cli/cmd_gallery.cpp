@@ -8,8 +8,10 @@
 //   DIR/gallery.json          the run, K, the rule, every cell (variant, end,
 //                             cause, count, chosen keys) and the episodes written
 //   DIR/<stem>.json           one per chosen episode (stem: key with '/' -> "__"):
-//     key, variant, scene_set, end, cause, end_time_s, record (the recorded
-//     record, without frames), replay {match, difference}, forest
+//     key, variant, scene_set, end, cause, end_time_s, record (the replayed
+//     record without frames: the recorded one where replay.match says they
+//     compare equal, with causes even for v1 recordings), replay {match,
+//     difference} (comparable_views, as replay --compare), forest
 //     (forest_json), physical_radius_m, path_W [[t, x, y, z]] (true body
 //     path, every 20 ms, ending at the contact), contact (null or {t_s, body_W,
 //     surface_W}), tracked (null or {frame, t0_s, duration_s, body_W [[t, x, y, z]]}:
@@ -99,10 +101,15 @@ GalleryPlan make_plan(const GalleryCliOptions& o, const StrategyRegistry& regist
   }
   if (!run.contains("suite") || !run["suite"].is_object())
     throw InputError(o.run_dir + "/run.json has no resolved suite");
-  const std::string suite_file =
-      !o.suite.empty() ? o.suite : run["suite"].value("source", std::string());
+  std::string suite_file = !o.suite.empty() ? o.suite : run["suite"].value("source", std::string());
+  // A relative source is relative to where `run` was started: try the working
+  // directory, then the run directory's parent (`run SUITE --out DIR` beside it).
+  if (o.suite.empty() && !suite_file.empty() && fs::path(suite_file).is_relative() && !fs::is_regular_file(suite_file) &&
+      fs::is_regular_file(fs::absolute(plan.run_dir).parent_path() / suite_file))
+    suite_file = (fs::absolute(plan.run_dir).parent_path() / suite_file).string();
   if (suite_file.empty() || !fs::is_regular_file(suite_file))
-    throw InputError("the run's suite file '" + suite_file + "' (run.json suite.source) does not exist: give --suite FILE");
+    throw InputError("the run's suite file '" + suite_file + "' " +
+                     (o.suite.empty() ? "(run.json suite.source) " : "") + "does not exist: give --suite FILE");
   try {
     plan.suite = load_suite(suite_file, registry);
   } catch (const std::exception& e) {
@@ -166,7 +173,10 @@ struct Flown {
 
 nlohmann::json episode_document(const GalleryPlan& plan, const SuiteEpisode& e, const Flown& f,
                                 const std::string& stem) {
-  const nlohmann::json& recorded = plan.recorded.at(e.key);
+  // The replayed record: equal to the recorded one where they compare
+  // (replay.match), and with the end cause and its evidence even when the
+  // recording predates them (schema v1).
+  const nlohmann::json& recorded = f.record;
   const SuiteSceneSet& set = plan.suite.scene_sets[e.scene_set_index];
   const EpisodeConfig config = plan.suite.config_for(e.variant_index, e.scene_set_index);
   const PinholeIntrinsics& K = config.camera.intrinsics;
@@ -296,12 +306,10 @@ int run_gallery(const GalleryCliOptions& o, const std::string& command_line) {
       const Flown& f = flown[i];
       const std::string stem = episode_file_stem(e.key);
       nlohmann::json doc = episode_document(plan, e, f, stem);
-      const auto view = [](const nlohmann::json& record) {
-        nlohmann::json v = deterministic_view(record);
-        v.erase("frames");
-        return v;
-      };
-      const auto d = first_difference(view(plan.recorded.at(e.key)), view(f.record));
+      auto [recorded, replayed] = comparable_views(plan.recorded.at(e.key), f.record);
+      recorded.erase("frames");
+      replayed.erase("frames");
+      const auto d = first_difference(recorded, replayed);
       doc["replay"] = {{"match", !d.has_value()}};
       if (d) {
         ++diffs;

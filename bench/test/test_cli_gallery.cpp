@@ -28,7 +28,11 @@ test_process::Captured run(const std::vector<std::string>& args) {
   return test_process::run_captured(args, fresh_dir("logs_" + std::to_string(calls++)));
 }
 
-// A run with failures of several causes: the original planner fails in dense forests.
+// A run with failures of two causes (measured on integration b4f9f14: the
+// original planner ends stuck on 4 of the 5 seeds and in an outside-fov
+// collision on seed 4; paper reaches the goal on all; the set name seeds
+// the episodes, so it stays "dense"). Records are
+// deterministic, so this changes only when flights do.
 const fs::path& small_run() {
   static const fs::path* dir = nullptr;
   if (dir) return *dir;
@@ -36,12 +40,12 @@ const fs::path& small_run() {
   fs::create_directories(d);
   const fs::path suite = d.parent_path() / "gallery_suite.yaml";
   std::ofstream(suite) << "suite: gallery-test\nseed: 7\n"
-                          "scene_sets:\n  - {name: dense, density: 0.2, seeds: 3, spec: {length: 20}}\n"
+                          "scene_sets:\n  - {name: dense, density: 0.1, seeds: 5, spec: {length: 25}}\n"
                           "variants: [rappids, paper]\n"
-                          "episode:\n  time_limit_s: 12\n  goal_distance: 15\n  camera_rate_hz: 30\n"
-                          "  camera: {width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}\n"
+                          "episode:\n  time_limit_s: 25\n  goal_distance: 20\n  camera_rate_hz: 30\n"
+                          "  camera: {noise: stereo, width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}\n"
                           "  record_frames: false\n"
-                          "planner:\n  candidates: 300\n";
+                          "planner:\n  candidates: 1000\n";
   const auto r = run({"run", suite.string(), "--out", d.string(), "--threads", "2"});
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   dir = new fs::path(d);

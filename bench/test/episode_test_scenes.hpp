@@ -1,5 +1,7 @@
 #pragma once
 // Scripted scenes the episode tests fly through.
+#include "bench/harness/episode_config.hpp"
+#include "bench/harness/variant.hpp"
 #include "scenes/forest.hpp"
 
 namespace rappids {
@@ -24,6 +26,16 @@ inline Forest single_trunk_forest(double trunk_x, double radius) {
   t.cone_count = 1;
   f.trees.push_back(t);
   return f;
+}
+
+/// The paper variant's episode at width x height pixels (the default
+/// intrinsics resized), 300 candidates per frame and a time limit [s].
+inline EpisodeConfig paper_test_config(int width, int height, double time_limit_s) {
+  EpisodeConfig c;
+  c.camera.intrinsics = PinholeIntrinsics{}.resized(width, height);
+  c.planner.budget.max_candidates = 300;
+  c.settings.time_limit_s = time_limit_s;
+  return paper_variant().apply(c);
 }
 
 }  // namespace rappids

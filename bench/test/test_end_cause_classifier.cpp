@@ -21,13 +21,7 @@
 namespace rappids {
 namespace {
 
-EpisodeConfig test_config() {
-  EpisodeConfig c;
-  c.camera.intrinsics = PinholeIntrinsics{}.resized(320, 240);
-  c.planner.budget.max_candidates = 300;
-  c.settings.time_limit_s = 10.0;
-  return paper_variant().apply(c);
-}
+EpisodeConfig test_config() { return paper_test_config(320, 240, 10.0); }
 
 Eigen::Isometry3d body_pose(const Eigen::Vector3d& p) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();

@@ -82,13 +82,7 @@ class CheckingObserver : public EpisodeObserver {
   std::uint64_t record_planned_ = 0;
 };
 
-EpisodeConfig short_config() {
-  EpisodeConfig c;
-  c.camera.intrinsics = PinholeIntrinsics{}.resized(160, 120);
-  c.planner.budget.max_candidates = 300;
-  c.settings.time_limit_s = 5.0;
-  return paper_variant().apply(c);
-}
+EpisodeConfig short_config() { return paper_test_config(160, 120, 5.0); }
 
 TEST(EpisodeObserver, SeesEveryEventInOrderAndDoesNotChangeTheRecord) {
   ForestSpec spec = ForestSpec::preset("medium");

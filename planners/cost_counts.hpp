@@ -31,8 +31,10 @@ enum class CostKind : int {
   kScanBlock,            ///< a block tested while shrinking (not cleared by its minimum)
   kScanPixel,            ///< a pixel of a block scanned while shrinking
   kConstrainedPixel,     ///< an obstacle pixel that constrained the faces
+  kFeasibilitySection,   ///< a section the input-feasibility recursion bounded (the recursion is most
+                         ///< of a check's cost; a frame's mean is 6 to 22 sections per check, p10-p90)
 };
-inline constexpr int kNumCostKinds = 17;
+inline constexpr int kNumCostKinds = 18;
 
 /// The names in profiles and records ("frame", "image_pixel", ...).
 constexpr std::string_view to_string(CostKind k) {
@@ -54,6 +56,7 @@ constexpr std::string_view to_string(CostKind k) {
     case CostKind::kScanBlock: return "scan_block";
     case CostKind::kScanPixel: return "scan_pixel";
     case CostKind::kConstrainedPixel: return "constrained_pixel";
+    case CostKind::kFeasibilitySection: return "feasibility_section";
   }
   return "unknown";
 }

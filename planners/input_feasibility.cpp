@@ -107,6 +107,8 @@ class InputChecker {
     }
   }
 
+  int sections() const { return sections_; }
+
   InputFeasibility run() const {
     InputFeasibility r = check_point(0.0);
     if (r != InputFeasibility::kFeasible) return r;
@@ -156,6 +158,7 @@ class InputChecker {
   }
 
   InputFeasibility check_section(double t1, double t2) const {
+    ++sections_;
     double fmin_sq = 0.0, fmax_sq = 0.0, jmax_sq = 0.0;
     for (int i = 0; i < 3; ++i) {
       double lo = f_at(f_[i], t1), hi = lo;
@@ -209,6 +212,7 @@ class InputChecker {
   double crit_[3][2];
   int n_crit_[3];
   double j_vertex_[3];
+  mutable int sections_ = 0;
 };
 
 }  // namespace
@@ -216,6 +220,15 @@ class InputChecker {
 InputFeasibility check_input_feasibility(const Trajectory& traj, const Eigen::Vector3d& gravity,
                                          const InputLimits& limits) {
   return InputChecker(traj, gravity, limits).run();
+}
+
+InputFeasibilityWork check_input_feasibility_work(const Trajectory& traj, const Eigen::Vector3d& gravity,
+                                                  const InputLimits& limits) {
+  const InputChecker checker(traj, gravity, limits);
+  InputFeasibilityWork w;
+  w.result = checker.run();
+  w.sections = checker.sections();
+  return w;
 }
 
 }  // namespace rappids

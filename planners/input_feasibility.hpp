@@ -56,4 +56,14 @@ const char* to_string(InputFeasibility r);
 InputFeasibility check_input_feasibility(const Trajectory& traj, const Eigen::Vector3d& gravity,
                                          const InputLimits& limits);
 
+/// The same check, also saying how much work it took: the sections it
+/// bounded (the whole trajectory is one; every halving adds two). The
+/// planner's cost model counts them (planners/cost_counts.hpp).
+struct InputFeasibilityWork {
+  InputFeasibility result = InputFeasibility::kIndeterminable;
+  int sections = 0;  ///< check_section evaluations, >= 0
+};
+InputFeasibilityWork check_input_feasibility_work(const Trajectory& traj, const Eigen::Vector3d& gravity,
+                                                  const InputLimits& limits);
+
 }  // namespace rappids

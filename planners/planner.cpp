@@ -158,8 +158,9 @@ PlanResult Planner::plan(const PlannerInput& in) {
       }
       ++cost[CostKind::kFeasibilityCheck];
       const Trajectory& traj = traj_[i];
-      const bool feasible =
-          check_input_feasibility(traj, in.gravity_C, cfg_.input_limits) == InputFeasibility::kFeasible;
+      const InputFeasibilityWork fw = check_input_feasibility_work(traj, in.gravity_C, cfg_.input_limits);
+      cost[CostKind::kFeasibilitySection] += static_cast<std::uint64_t>(fw.sections);
+      const bool feasible = fw.result == InputFeasibility::kFeasible;
       const Clock::time_point b = measure ? Clock::now() : Clock::time_point{};
       if (measure) res.times.feasibility_s += seconds(a, b);
       if (!feasible) {

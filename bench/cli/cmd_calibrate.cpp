@@ -26,6 +26,7 @@ struct CalibrateOptions {
   std::string name = "reference";
   std::string check;
   std::uint64_t seeds = 0;  ///< scene seeds per set used (0: all)
+  std::string samples;      ///< CSV of every frame's counts and measured time (empty: none)
   std::string command_line;
 };
 
@@ -62,6 +63,7 @@ void run_calibrate(const CalibrateOptions& o) {
     std::cerr << "\rcalibrate: " << episodes << " episodes, " << collector.samples().size() << " frames" << std::flush;
   }
   std::cerr << "\n";
+  if (!o.samples.empty()) write_cost_samples_csv(o.samples, collector.samples());
   if (checked) {
     const ModelAccuracy a = model_accuracy(collector.samples(), *checked);
     std::cout << "calibrate --check " << checked->name << " on " << suite.name << " (" << episodes
@@ -98,6 +100,8 @@ void add_calibrate_command(CLI::App& app, const std::string& command_line) {
   sub->add_option("--out", o->out, "profile to write (JSON)");
   sub->add_option("--name", o->name, "the profile's name")->capture_default_str()->check(kNotEmpty);
   sub->add_option("--check", o->check, "a profile to evaluate instead of fitting (JSON)");
+  sub->add_option("--samples", o->samples,
+                  "also write every planned frame's operation counts and measured CPU time (CSV)");
   sub->add_option("--seeds", o->seeds, "use only the first N scene seeds of each set (0: all)")->capture_default_str();
   sub->callback([o, &command_line] {
     o->command_line = command_line;

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
+
+#include "bench/harness/provenance.hpp"
 
 #include "bench/harness/nnls.hpp"
 
@@ -20,6 +23,20 @@ double quantile(std::vector<double> v, double q) {
 }
 
 }  // namespace
+
+void write_cost_samples_csv(const std::string& path, const std::vector<CostSample>& samples) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "cpu_s";
+  for (int k = 0; k < kNumCostKinds; ++k) out << ',' << to_string(cost_kind(k));
+  out << '\n';
+  for (const CostSample& s : samples) {
+    out << s.cpu_s;
+    for (const std::uint64_t n : s.counts.n) out << ',' << n;
+    out << '\n';
+  }
+  write_text_file_atomic(path, out.str());
+}
 
 PlatformProfile fit_profile(const std::vector<CostSample>& samples, const std::string& name,
                             const std::string& provenance) {

@@ -35,6 +35,10 @@ class CostSampleCollector : public EpisodeObserver {
   std::vector<CostSample> samples_;
 };
 
+/// Writes `samples` as CSV (atomically): a header `cpu_s,<kind>,...` (the
+/// CostKind names), then one row per frame. For studying the model.
+void write_cost_samples_csv(const std::string& path, const std::vector<CostSample>& samples);
+
 /// The relative NNLS fit over `samples` (at least one with cpu_s > 0;
 /// std::invalid_argument otherwise). Kinds never counted get 0.
 PlatformProfile fit_profile(const std::vector<CostSample>& samples, const std::string& name,

@@ -103,6 +103,8 @@ TEST(CostModel, PlannerCountsAreConsistentWithItsStatuses) {
   EXPECT_EQ(c[CostKind::kCandidateSampled], 700u);
   const std::uint64_t past_cost = r.status.total() - r.status.higher_cost;
   EXPECT_EQ(c[CostKind::kFeasibilityCheck], past_cost);
+  EXPECT_GE(c[CostKind::kFeasibilitySection], r.status.total() - r.status.higher_cost - r.status.input_infeasible)
+      << "every passed check bounded at least one section";
   EXPECT_EQ(c[CostKind::kTrajectoryBuilt], past_cost);  // goal progress needs no trajectory for its cost
   EXPECT_EQ(c[CostKind::kVelocityCheck], past_cost - r.status.input_infeasible);
   EXPECT_EQ(c[CostKind::kCollisionCheck], r.status.in_collision + r.status.collision_free);

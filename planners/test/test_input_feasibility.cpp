@@ -267,6 +267,37 @@ TEST(InputFeasibility, MinSectionTimeLimitsTheRecursion) {
   EXPECT_GT(undecided_coarse, undecided_fine);
 }
 
+TEST(InputFeasibility, WorkCountsTheSectionsOfTheRecursion) {
+  const Eigen::Vector3d p(1, 2, 3), z = Eigen::Vector3d::Zero();
+  // Hover: proven on the whole trajectory at once, one section.
+  const Trajectory hover(p, z, z, p, 2.0);
+  InputFeasibilityWork w = check_input_feasibility_work(hover, kGravityW, InputLimits{});
+  EXPECT_EQ(w.result, InputFeasibility::kFeasible);
+  EXPECT_EQ(w.sections, 1);
+  // Free fall at t = 0 is refused at the first checked time, before any section.
+  w = check_input_feasibility_work(Trajectory(p, z, kGravityW, p, 2.0), kGravityW, InputLimits{});
+  EXPECT_EQ(w.result, InputFeasibility::kThrustTooLow);
+  EXPECT_EQ(w.sections, 0);
+  // Otherwise the same verdict as check_input_feasibility; every halving adds
+  // two sections, so a feasible verdict has an odd count (a binary tree's
+  // nodes), and min_section_time bounds the depth: at most 2T/min_section - 1.
+  Rng rng(25);
+  int halved = 0;
+  for (int n = 0; n < 20000; ++n) {
+    const Trajectory tr = random_trajectory(rng);
+    const InputLimits lim;
+    w = check_input_feasibility_work(tr, kGravityW, lim);
+    ASSERT_EQ(w.result, check_input_feasibility(tr, kGravityW, lim)) << n;
+    ASSERT_GE(w.sections, 0);
+    if (w.result == InputFeasibility::kFeasible) {
+      EXPECT_EQ(w.sections % 2, 1) << n;
+    }
+    EXPECT_LE(w.sections, 2.0 * tr.duration() / lim.min_section_time) << n;
+    halved += w.sections > 1;
+  }
+  EXPECT_GT(halved, 1000) << "the random trajectories exercise the recursion";
+}
+
 TEST(InputFeasibility, ValidateNamesTheField) {
   auto expect_bad = [](InputLimits l, const char* field) {
     try {

@@ -65,9 +65,11 @@
 //     physical_radius_m: 0.3    stop_planning_radius_m: 1.0   goal_tolerance_m: 1.0
 //     goal_speed_mps: 0.5       min_tail_time_s: 0.1          bounds_margin_m: 15
 //     record_frames: true       # keep per-frame records
-//     planner_latency: none     # none | model | measured: a plan takes effect at image time +
-//                               # camera latency + the planner's time (model: modelled on
-//                               # planner.platform, deterministic; measured: thread CPU time)
+//     planner_latency: model    # none | model | measured: a plan takes effect at image time +
+//                               # camera latency + the planner's time (model, the suites'
+//                               # default: modelled on planner.platform, deterministic, and
+//                               # on kDefaultLatencyPlatform when no platform is given;
+//                               # measured: thread CPU time; none: at once, as before issue 14)
 //     camera:                   # DepthCameraSpec (default D435i 640x480, noise off)
 //       width: 320              # [px]; changing width (height) without fx, cx (fy, cy)
 //       height: 240             # rescales those, keeping the field of view
@@ -204,6 +206,11 @@ struct Suite {
   /// The full resolved configuration, for provenance.
   nlohmann::json to_json() const;
 };
+
+/// The platform a suite's planner latency is modelled on when it asks for
+/// (or defaults to) `planner_latency: model` and names no planner.platform:
+/// the paper's companion computer (bench/platforms/xavier.json).
+inline constexpr const char* kDefaultLatencyPlatform = "xavier";
 
 /// Whether `name` may name a suite, scene set or variant: [A-Za-z0-9][A-Za-z0-9_.+-]*
 /// (no '/', which separates the parts of episode keys).

@@ -494,6 +494,9 @@ Suite parse_suite(const std::string& yaml_text, const std::string& source_name, 
     suite.seed = static_cast<std::uint64_t>(integer(*s, 0, std::numeric_limits<std::int64_t>::max()));
 
   EpisodeConfig base;
+  // Suites model the planner's latency unless they say otherwise (the C++
+  // default, for scripted episodes without a platform, is none).
+  base.settings.planner_latency = PlannerLatencyMode::kModel;
   std::optional<GoalDistance> goal;
   const Opt episode = top.get("episode"), planner = top.get("planner");
   if (episode) parse_episode(*episode, base, goal);
@@ -536,7 +539,15 @@ Suite parse_suite(const std::string& yaml_text, const std::string& source_name, 
   }
 
   // The resolved configurations: each set's base, then every variant on it.
-  for (const ParsedSceneSet& p : sets) {
+  std::optional<PlatformProfile> default_platform;
+  for (ParsedSceneSet& p : sets) {
+    if (p.set.base.settings.planner_latency == PlannerLatencyMode::kModel && !p.set.base.planner.platform) {
+      if (!default_platform)
+        located(p.episode ? *p.episode : episode ? *episode : p.where, "planner_latency model: ", [&] {
+          default_platform = load_platform_profile(find_platform_profile(kDefaultLatencyPlatform, suite_dir));
+        });
+      p.set.base.planner.platform = default_platform;
+    }
     const YamlValue& planner_at = p.planner ? *p.planner : planner ? *planner : p.where;
     const YamlValue& episode_at = p.episode ? *p.episode : episode ? *episode : p.where;
     const std::string in_set = "in scene set '" + p.set.name + "': ";

@@ -32,3 +32,4 @@ episode:
   camera_rate_hz: 30
   camera: {noise: stereo}
   record_frames: false
+  planner_latency: none      # every frame planned: the frames a profile is fitted on do not depend on a profile

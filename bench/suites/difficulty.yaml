@@ -40,6 +40,7 @@ episode:
   camera: {noise: stereo, width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}
   battery: {capacity_Ah: 1.0, initial_soc: 0.6}
   record_frames: false
+  planner_latency: none      # as the paper suite, whose e0 records these repeat
 
 planner:
   candidates: 1000

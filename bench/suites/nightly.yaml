@@ -36,6 +36,7 @@ episode:
   camera: {noise: stereo}
   battery: {capacity_Ah: 1.0, initial_soc: 0.6}
   record_frames: true
+  planner_latency: none      # as the baseline commit's records were made (suites default to model since issue 14)
 
 planner:
   candidates: 1000

@@ -59,6 +59,7 @@ episode:
   camera: {noise: stereo, width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}
   battery: {capacity_Ah: 1.0, initial_soc: 0.6}   # 15.55 V open-circuit at start, ~0.5 V load sag, ~0.1 V/10 s drain
   record_frames: false       # 1 KB per episode; scripts/reproduce-paper replays one with frames
+  planner_latency: none      # plans switch at once: the committed results/paper were made so (suites default to model since issue 14)
 
 planner:
   candidates: 1000

@@ -27,6 +27,8 @@ episode:
   camera: {noise: stereo, width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}
   battery: {capacity_Ah: 1.0, initial_soc: 0.6}
   record_frames: false
+  planner_latency: model      # (the default) on the xavier profile, as in tradeoffs_budget
 
 planner:
   candidates: 1000
+  platform: xavier

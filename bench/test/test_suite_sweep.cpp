@@ -165,9 +165,27 @@ planner: {candidates: -1, max_model_time_s: 0.002, platform: xavier}
   const SuiteError no_platform =
       parse_error("suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nplanner: {max_model_time_s: 0.002}\n");
   EXPECT_NE(std::string(no_platform.what()).find("needs a platform"), std::string::npos) << no_platform.what();
-  const SuiteError no_model = parse_error(
-      "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nepisode: {planner_latency: model}\n");
-  EXPECT_NE(std::string(no_model.what()).find("no platform"), std::string::npos) << no_model.what();
+  // Suites model the latency by default, on xavier unless a platform is named;
+  // `none` switches at once and models nothing (no platform, no model time).
+  const PlatformProfile xavier = load_platform_profile(shipped_platforms_dir() / "xavier.json");
+  for (const char* episode : {"", "episode: {planner_latency: model}\n"}) {
+    const Suite d = parse_suite(std::string("suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\n") + episode,
+                                "inline.yaml");
+    EXPECT_EQ(d.config_for(0, 0).settings.planner_latency, PlannerLatencyMode::kModel) << episode;
+    ASSERT_TRUE(d.config_for(0, 0).planner.platform) << episode;
+    EXPECT_EQ(*d.config_for(0, 0).planner.platform, xavier) << episode;
+  }
+  const Suite named = parse_suite(
+      "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nplanner: {platform: reference}\n", "inline.yaml");
+  EXPECT_EQ(named.config_for(0, 0).planner.platform->name, "reference");
+  const Suite none = parse_suite(
+      "suite: t\nscene_sets:\n  - {name: a, seeds: 1}\n  - {name: b, seeds: 1, episode: {planner_latency: model}}\n"
+      "variants: [paper]\nepisode: {planner_latency: none}\n",
+      "inline.yaml");
+  EXPECT_EQ(none.config_for(0, 0).settings.planner_latency, PlannerLatencyMode::kNone);
+  EXPECT_FALSE(none.config_for(0, 0).planner.platform);
+  EXPECT_EQ(none.config_for(0, 1).settings.planner_latency, PlannerLatencyMode::kModel) << "a set's own setting wins";
+  EXPECT_EQ(none.config_for(0, 1).planner.platform->name, "xavier");
   const SuiteError unknown = parse_error(
       "suite: t\nscene_sets: [{name: a, seeds: 1}]\nvariants: [paper]\nplanner: {platform: pentium}\n");
   EXPECT_NE(std::string(unknown.what()).find("no platform profile 'pentium'"), std::string::npos) << unknown.what();

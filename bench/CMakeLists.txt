@@ -74,3 +74,13 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/results/paper/run.json)
                    --compare ${PROJECT_SOURCE_DIR}/results/paper --out ${CMAKE_CURRENT_BINARY_DIR}/paper_replay)
   set_tests_properties(paper_reproducible PROPERTIES LABELS reproducibility)
 endif()
+# The same for the committed trade-off curves (scripts/reproduce-tradeoffs).
+foreach(grid speed budget)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/results/tradeoffs/${grid}/run.json)
+    add_test(NAME tradeoffs_${grid}_reproducible
+             COMMAND rappids-bench replay ${PROJECT_SOURCE_DIR}/bench/suites/tradeoffs_${grid}.yaml --sample 15
+                     --compare ${PROJECT_SOURCE_DIR}/results/tradeoffs/${grid}
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/tradeoffs_${grid}_replay)
+    set_tests_properties(tradeoffs_${grid}_reproducible PROPERTIES LABELS reproducibility)
+  endif()
+endforeach()

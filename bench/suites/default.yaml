@@ -45,6 +45,9 @@ episode:
   camera_rate_hz: 30
   camera: {noise: stereo, width: 320, height: 240, fx: 193, fy: 193, cx: 160, cy: 120}
   record_frames: true
+  # planner_latency is not given: suites model it (a plan takes effect after
+  # the planner's modelled time on the xavier profile, the paper's companion
+  # computer; no new image is planned meanwhile)
 
 planner:
   candidates: 1000

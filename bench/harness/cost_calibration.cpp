@@ -5,9 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "bench/harness/provenance.hpp"
-
 #include "bench/harness/nnls.hpp"
+#include "bench/harness/provenance.hpp"
 
 namespace rappids {
 namespace {

@@ -161,7 +161,7 @@ def provenance_line(run, summary):
     prov = run.get("provenance", {})
     n = sum(g["n"] for g in summary["groups"])
     return "rappids-bench %s, suite %s (%s), %d episodes, %s" % (
-        prov.get("git_commit", "?")[:12], run["suite"].get("name", "?"), run["suite"].get("source", "?"), n,
+        prov.get("git_commit", "?")[:12], run["suite"].get("suite", run["suite"].get("name", "?")), run["suite"].get("source", "?"), n,
         prov.get("time_utc", ""))
 
 

@@ -60,19 +60,12 @@ METRICS = (
 def read_scenes(path):
     """{(scene_set, scene_seed): {metric: value}}; errors name file and line."""
     out = {}
-    with open(path, encoding="utf-8") as f:
-        for lineno, line in enumerate(f, start=1):
-            if not line.strip():
-                continue
-            try:
-                row = json.loads(line)
-            except json.JSONDecodeError as e:
-                raise ValueError(f"{path}:{lineno}: {e}") from e
-            if row.get("schema") != SCHEMA:
-                raise ValueError(f"{path}:{lineno}: schema {row.get('schema')!r}, expected {SCHEMA}")
-            m = dict(row["metrics"])
-            m["density"] = row.get("density")
-            out[(row["scene_set"], int(row["scene_seed"]))] = m
+    for lineno, row in rappids_records.read_json_lines(path):
+        if row.get("schema") != SCHEMA:
+            raise ValueError(f"{path}:{lineno}: schema {row.get('schema')!r}, expected {SCHEMA}")
+        m = dict(row["metrics"])
+        m["density"] = row.get("density")
+        out[(row["scene_set"], int(row["scene_seed"]))] = m
     return out
 
 

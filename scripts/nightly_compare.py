@@ -284,9 +284,10 @@ def _rate(obj, where):
 def load_groups(run_dir):
     """{(variant, scene_set): {"success": rate, "collision_free": rate}} of summary.json."""
     path = os.path.join(run_dir, "summary.json")
-    doc = _load_json(path)
-    if not isinstance(doc, dict) or not isinstance(doc.get("groups"), list):
-        raise BadInput(f"{path}: not a rappids-bench summary (no \"groups\" list)")
+    try:
+        doc = rappids_records.read_summary(run_dir)
+    except rappids_records.RecordError as e:
+        raise BadInput(str(e))
     groups = {}
     for i, g in enumerate(doc["groups"]):
         where = f"{path}: groups[{i}]"

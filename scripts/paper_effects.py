@@ -23,7 +23,6 @@ them, the paired episodes' cause counts of A minus those of B, as
 tables' "causes moved (A - B)" column). Reads episodes.jsonl or .jsonl.gz and
 run.json; scipy for the binomial test. Writes Markdown to OUT.md (default stdout).
 """
-import json
 import math
 import os
 import sys
@@ -139,8 +138,10 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     rows = records(d)
-    with open(os.path.join(d, "run.json")) as f:
-        run = json.load(f)
+    try:
+        run = rappids_records.read_run(d)
+    except rappids_records.RecordError as e:
+        sys.exit("paper_effects: " + str(e))
     sets = [s["name"] for s in run["suite"]["scene_sets"]]
     density = {s["name"]: s.get("spec", {}).get("density") for s in run["suite"]["scene_sets"]}
     by_key = {(r["variant"], r["scene_set"], r["scene_seed"], r["episode"]): r for r in rows}

@@ -9,7 +9,6 @@ Fig. 10 per-axis velocity with the v_max lines     -> fig10_velocity.png
 Fig. 11 candidates sampled / better than current   -> fig11_candidates.png
 Uses Debian's python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
-import json
 import os
 import sys
 
@@ -18,6 +17,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
 
 
 def frames_array(frames, key):
@@ -36,8 +38,10 @@ def main():
     path = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else os.path.dirname(os.path.abspath(path))
     os.makedirs(out, exist_ok=True)
-    with open(path) as f:
-        doc = json.load(f)
+    try:
+        doc = rappids_records.read_json(path)
+    except rappids_records.RecordError as e:
+        sys.exit(f"plot_flight: {e}")
     ep = doc["episode"]
     frames = ep["frames"]
     if not frames:

@@ -18,7 +18,6 @@ Then GALLERY_DIR/index.md: the selection rule, the cells (variant, cause,
 count, shown) and per episode its facts (cause and evidence from the record)
 and the figure. Uses Debian's python3-numpy / matplotlib (/usr/bin/python3).
 """
-import json
 import math
 import os
 import sys
@@ -31,6 +30,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
 
 
 def border_arrow(width, height, cx, cy, du, dv, length=0.25):
@@ -283,9 +285,8 @@ def main():
         sys.exit(__doc__)
     d = sys.argv[1]
     try:
-        with open(os.path.join(d, "gallery.json")) as f:
-            index = json.load(f)
-    except (OSError, json.JSONDecodeError) as e:
+        index = rappids_records.read_json(os.path.join(d, "gallery.json"))
+    except rappids_records.RecordError as e:
         sys.exit("plot_gallery: %s: not a gallery (%s)" % (d, e))
     out = ["# Failure gallery of %s\n" % index["run_dir"],
            "Suite `%s`; up to %d episodes per (variant, cause), replayed by `rappids-bench gallery`. "
@@ -295,8 +296,10 @@ def main():
         out.append("| %s | %s | %s | %d | %d |" % (c["variant"], c["end"], c["cause"], c["count"], len(c["keys"])))
     out.append("")
     for e in index["episodes"]:
-        with open(os.path.join(d, e["file"])) as f:
-            doc = json.load(f)
+        try:
+            doc = rappids_records.read_json(os.path.join(d, e["file"]))
+        except rappids_records.RecordError as err:
+            sys.exit(f"plot_gallery: {err}")
         png = e["file"][:-len(".json")] + ".png"
         plot_episode(d, doc, png)
         out.append("## %s: %s (`%s`)\n" % (e["variant"], e.get("cause") or "unknown", e["key"]))

@@ -10,8 +10,8 @@ and the candidate's instruction count per unit relative to the first run in
 the plot that has one (right axis, line), which is machine-independent and
 comparable across runs. Regressions are drawn red.
 """
-import json
 import math
+import os
 import sys
 
 import matplotlib
@@ -19,16 +19,15 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
+
 
 def load(path):
-    rows = []
-    with open(path, encoding="utf-8") as f:
-        for n, line in enumerate(f, start=1):
-            if line.strip():
-                try:
-                    rows.append(json.loads(line))
-                except json.JSONDecodeError as e:
-                    sys.exit(f"plot_nightly_history: {path}:{n}: malformed JSON: {e}")
+    try:
+        rows = [r for _, r in rappids_records.read_json_lines(path)]
+    except rappids_records.RecordError as e:
+        sys.exit(f"plot_nightly_history: {e}")
     if not rows:
         sys.exit(f"plot_nightly_history: {path}: no runs")
     return rows

@@ -19,9 +19,6 @@ causes.png              end causes per variant, one panel per scene set (by
 Figures go to OUT_DIR (default RUN_DIR).
 Uses Debian's python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
-import csv
-import gzip
-import json
 import os
 import sys
 
@@ -107,12 +104,9 @@ def plot_rates(d, out, run, summary):
 def plot_latency(d, out, run, summary):
     variants = sorted({g["variant"] for g in summary["groups"]})
     per_frame = {v: [] for v in variants}
-    frames_path = os.path.join(d, "frames.csv.gz")
-    if os.path.exists(frames_path):
-        with gzip.open(frames_path, "rt", newline="") as f:
-            for row in csv.DictReader(f):
-                if row["planned"] == "1" and row["latency_cpu_s"] != "":
-                    per_frame.setdefault(row["variant"], []).append(1e3 * float(row["latency_cpu_s"]))
+    for row in rappids_records.frame_rows(d):
+        if row["planned"] == "1" and row["latency_cpu_s"] != "":
+            per_frame.setdefault(row["variant"], []).append(1e3 * float(row["latency_cpu_s"]))
     fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(variants) + 2), 4))
     if any(per_frame.values()):
         ax.boxplot([per_frame[v] or [np.nan] for v in variants], labels=variants, whis=(1, 99), showfliers=False)
@@ -211,10 +205,11 @@ def main():
     d = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) == 3 else d
     os.makedirs(out, exist_ok=True)
-    with open(os.path.join(d, "run.json")) as f:
-        run = json.load(f)
-    with open(os.path.join(d, "summary.json")) as f:
-        summary = json.load(f)
+    try:
+        run = rappids_records.read_run(d)
+        summary = rappids_records.read_summary(d)
+    except rappids_records.RecordError as e:
+        sys.exit(f"plot_suite: {e}")
     plot_rates(d, out, run, summary)
     plot_latency(d, out, run, summary)
     wrote = "success_vs_density.png, latency.png"

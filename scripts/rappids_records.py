@@ -1,14 +1,20 @@
-"""Reading rappids-bench episode records: the one Python module the scripts
-share (plots, paper effects, nightly comparison).
+"""Reading rappids-bench records: the one Python module the scripts share
+to load what a run directory holds (plots, paper effects, nightly
+comparison, difficulty report, paper reproduction).
 
 A run directory holds its records in episodes.jsonl, or only gzipped as
-episodes.jsonl.gz (committed results). Each line is one JSON object; blank
-lines are skipped. Errors name the file and the 1-based line.
+episodes.jsonl.gz (committed results); run.json (the resolved suite and
+provenance), summary.json and, when the run kept frames, frames.csv.gz.
+JSON-lines files (records, scenes.jsonl, the nightly history) are read by
+read_json_lines: plain or gzip, one JSON object per line, blank lines
+skipped. Every error is a RecordError naming the file (and the 1-based
+line).
 
 The measured timings (planner latency, planner stage times) are the only
 fields that differ between two runs of the same episode; deterministic_view()
 strips them, as the C++ deterministic_view (bench/harness/suite_run.hpp) does.
 """
+import csv
 import gzip
 import json
 import os
@@ -46,17 +52,17 @@ def episodes_path(run_dir):
     return packed if os.path.isfile(packed) else None
 
 
-def _numbered_records(run_dir, required):
-    """(path, [(line number, record)]) of the run's records."""
-    path = episodes_path(run_dir)
-    if path is None:
-        if required:
-            raise RecordError(os.path.join(run_dir, "episodes.jsonl") + ": no such file (nor .gz)")
-        return None, []
+def _open_text(path):
+    """A text file, gunzipped when its name ends in .gz."""
     opener = gzip.open if path.endswith(".gz") else open
+    return opener(path, "rt", encoding="utf-8", newline="")
+
+
+def read_json_lines(path):
+    """[(line number, object)] of a JSON-lines file (plain or .gz)."""
     out = []
     try:
-        with opener(path, "rt", encoding="utf-8") as f:
+        with _open_text(path) as f:
             for lineno, line in enumerate(f, start=1):
                 if not line.strip():
                     continue
@@ -67,9 +73,72 @@ def _numbered_records(run_dir, required):
                 if not isinstance(r, dict):
                     raise RecordError(f"{path}:{lineno}: not a JSON object")
                 out.append((lineno, r))
+    except FileNotFoundError:
+        raise RecordError(f"{path}: no such file")
     except (OSError, EOFError, UnicodeDecodeError) as e:
         raise RecordError(f"{path}: cannot read: {e}")
-    return path, out
+    return out
+
+
+def _numbered_records(run_dir, required):
+    """(path, [(line number, record)]) of the run's records."""
+    path = episodes_path(run_dir)
+    if path is None:
+        if required:
+            raise RecordError(os.path.join(run_dir, "episodes.jsonl") + ": no such file (nor .gz)")
+        return None, []
+    return path, read_json_lines(path)
+
+
+def read_json(path):
+    """One JSON object from a file, plain or .gz (run.json, summary.json, an
+    episode file of `fly`, `replay --frames` or `gallery`)."""
+    try:
+        with _open_text(path) as f:
+            doc = json.load(f)
+    except FileNotFoundError:
+        raise RecordError(f"{path}: no such file")
+    except IsADirectoryError:
+        raise RecordError(f"{path}: is a directory, expected a JSON file")
+    except json.JSONDecodeError as e:
+        raise RecordError(f"{path}: malformed JSON: {e}")
+    except (OSError, EOFError, UnicodeDecodeError) as e:
+        raise RecordError(f"{path}: cannot read: {e}")
+    if not isinstance(doc, dict):
+        raise RecordError(f"{path}: not a JSON object")
+    return doc
+
+
+def read_run(run_dir):
+    """DIR/run.json: the resolved suite ("suite") and provenance of the run."""
+    path = os.path.join(run_dir, "run.json")
+    doc = read_json(path)
+    if not isinstance(doc.get("suite"), dict):
+        raise RecordError(f"{path}: not a rappids-bench run (no \"suite\" object)")
+    return doc
+
+
+def read_summary(run_dir):
+    """DIR/summary.json: its "groups" (one per variant and scene set) and comparisons."""
+    path = os.path.join(run_dir, "summary.json")
+    doc = read_json(path)
+    if not isinstance(doc.get("groups"), list):
+        raise RecordError(f"{path}: not a rappids-bench summary (no \"groups\" list)")
+    return doc
+
+
+def frame_rows(run_dir):
+    """The rows of DIR/frames.csv.gz as dicts of strings (the columns of
+    metrics/records.hpp's frames CSV; NaN is ""), in file order; [] if the
+    run has no frames file."""
+    path = os.path.join(run_dir, "frames.csv.gz")
+    if not os.path.isfile(path):
+        return []
+    try:
+        with _open_text(path) as f:
+            return list(csv.DictReader(f))
+    except (OSError, EOFError, UnicodeDecodeError, csv.Error) as e:
+        raise RecordError(f"{path}: cannot read: {e}")
 
 
 def read_records(run_dir, required=True):

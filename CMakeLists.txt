@@ -46,6 +46,13 @@ if(RAPPIDS_GLIBCXX_ASSERTIONS)
   list(APPEND rappids_codegen_options -D_GLIBCXX_ASSERTIONS)
 endif()
 set(rappids_warning_options -Wall -Wextra -Wpedantic)
+# GCC 12's -Wmaybe-uninitialized is wrong about libstdc++'s own <regex> under
+# -fsanitize=address at -O1 (GCC bug 105616: a std::function inside _State
+# "may be used uninitialized"), which -Werror makes fatal. Only the sanitizer
+# build drops it; the Release build keeps the warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND RAPPIDS_SANITIZE MATCHES "address")
+  list(APPEND rappids_warning_options -Wno-maybe-uninitialized)
+endif()
 if(RAPPIDS_WERROR)
   list(APPEND rappids_warning_options -Werror)
 endif()

@@ -53,13 +53,15 @@ rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test
 rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/checks/test LIBS rappids_checks INTEGRATION "Cli*")
 
 # The nightly regression comparator's own tests, paper_effects.py's (scipy), and
-# those of the cause reports and the failure gallery's plots (matplotlib), and
-# the scene difficulty report's (scipy, matplotlib).
+# those of the cause reports and the failure gallery's plots (matplotlib), the
+# scene difficulty report's (scipy, matplotlib) and the scripts' one records
+# reader's (rappids_records.py).
 add_test(NAME nightly_compare COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_compare.py)
 add_test(NAME paper_effects COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_paper_effects.py)
 add_test(NAME gallery_scripts COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_gallery_scripts.py)
 add_test(NAME difficulty_report COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_difficulty_report.py)
-set_tests_properties(nightly_compare paper_effects gallery_scripts difficulty_report PROPERTIES LABELS unit)
+add_test(NAME rappids_records COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_rappids_records.py)
+set_tests_properties(nightly_compare paper_effects gallery_scripts difficulty_report rappids_records PROPERTIES LABELS unit)
 
 # CI's reproducibility check of the committed paper results: replay a spread
 # sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded

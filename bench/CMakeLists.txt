@@ -61,7 +61,9 @@ add_test(NAME paper_effects COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scrip
 add_test(NAME gallery_scripts COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_gallery_scripts.py)
 add_test(NAME difficulty_report COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_difficulty_report.py)
 add_test(NAME rappids_records COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_rappids_records.py)
-set_tests_properties(nightly_compare paper_effects gallery_scripts difficulty_report rappids_records PROPERTIES LABELS unit)
+add_test(NAME plot_tradeoffs COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_plot_tradeoffs.py)
+set_tests_properties(nightly_compare paper_effects gallery_scripts difficulty_report rappids_records plot_tradeoffs
+                     PROPERTIES LABELS unit)
 
 # CI's reproducibility check of the committed paper results: replay a spread
 # sample of the paper suite's episodes (one per variant, spread over densities) and compare them with the recorded

@@ -25,7 +25,6 @@ max_model_time_s; a swept variant's planner is its name before ".v_max-".
 Either run directory may be "-" to skip it.
 Uses Debian's python3-numpy and python3-matplotlib (run with /usr/bin/python3).
 """
-import json
 import os
 import sys
 
@@ -35,13 +34,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import rappids_records  # noqa: E402
+
 
 def load(run_dir):
-    with open(os.path.join(run_dir, "run.json")) as f:
-        run = json.load(f)
-    with open(os.path.join(run_dir, "summary.json")) as f:
-        summary = json.load(f)
-    return run, summary
+    return rappids_records.read_run(run_dir), rappids_records.read_summary(run_dir)
 
 
 def planner_of(variant_name):

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "metrics/difficulty_summary.hpp"
 #include "metrics/summary.hpp"
 
 namespace rappids {
@@ -28,16 +29,24 @@ std::string summary_csv(const Summary& summary, const nlohmann::json& provenance
 
 /// Markdown: per scene set, one table with variants as rows and the metrics
 /// (rates with Wilson 95 % intervals, means +- sd, latency quantiles) as
-/// columns, followed by the paired comparisons of that scene set.
-std::string tables_markdown(const Summary& summary, const nlohmann::json& provenance);
+/// columns, followed by the paired comparisons of that scene set. With a
+/// `difficulty` summary (difficulty_summary.hpp: the run's scenes.jsonl),
+/// two tables follow at the end: the metric per scene set, and each
+/// variant's success per difficulty tercile with its rank correlation;
+/// without one the text is what it was before difficulty existed.
+std::string tables_markdown(const Summary& summary, const nlohmann::json& provenance,
+                            const DifficultySummary* difficulty = nullptr);
 
 /// LaTeX: the same tables as tabular environments (no extra packages needed).
-std::string tables_latex(const Summary& summary, const nlohmann::json& provenance);
+std::string tables_latex(const Summary& summary, const nlohmann::json& provenance,
+                         const DifficultySummary* difficulty = nullptr);
 
 /// Writes summary.json, summary.csv, tables.md and tables.tex into `dir`
 /// (created if missing). Each file goes to "<name>.tmp" first and is renamed
 /// into place, so an existing report is never left half-written. Throws
-/// std::runtime_error naming the file on failure.
-void write_reports(const std::filesystem::path& dir, const Summary& summary, const nlohmann::json& provenance);
+/// std::runtime_error naming the file on failure. `difficulty` goes into
+/// the two tables files only.
+void write_reports(const std::filesystem::path& dir, const Summary& summary, const nlohmann::json& provenance,
+                   const DifficultySummary* difficulty = nullptr);
 
 }  // namespace rappids

@@ -1,5 +1,6 @@
 // tables.md and tables.tex: one table model per scene set, two renderers.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -15,8 +16,8 @@ namespace {
 using format_detail::fixed;
 using format_detail::general;
 
-// Cells are plain UTF-8 text; the only non-ASCII symbols used are "±" and "Δ",
-// which the LaTeX renderer maps to math.
+// Cells are plain UTF-8 text; the non-ASCII symbols used ("±", "Δ", "ρ", "²",
+// "⁵") the LaTeX renderer maps to math.
 struct Table {
   std::string title;
   std::vector<std::string> header;
@@ -172,6 +173,49 @@ std::vector<Section> build_sections(const Summary& s) {
   return out;
 }
 
+// The difficulty tables (difficulty_summary.hpp): the metric per scene set,
+// and success per tercile with the rank correlation per variant.
+std::vector<Table> difficulty_tables(const DifficultySummary& d) {
+  const std::string harder = d.higher_is_harder ? "higher" : "lower";
+  Table sets;
+  sets.title = "Scene difficulty by scene set (" + d.metric + ", from scenes.jsonl)";
+  sets.header = {"scene set", "scenes", d.metric + " mean ± sd", d.metric + " min .. max", "density trees/m²"};
+  for (const SceneSetDifficulty& s : d.sets)
+    sets.rows.push_back({s.scene_set, std::to_string(s.scenes), mean_sd(s.metric, 3),
+                         s.metric.n ? fixed(s.metric.min, 3) + " .. " + fixed(s.metric.max, 3) : "n/a",
+                         s.density.n ? fixed(s.density.mean, 3) : "n/a"});
+  sets.note = "`rappids-bench difficulty RUN_DIR` wrote scenes.jsonl; definitions: docs/DESIGN.md \"Scene difficulty\" (" +
+              d.metric + ": " + harder + " is harder).";
+
+  Table terciles;
+  terciles.title = "Success by difficulty tercile of " + d.metric + " (all scene sets)";
+  terciles.header = {"variant"};
+  static constexpr const char* kNames[3] = {"easiest third", "middle third", "hardest third"};
+  for (std::size_t t = 0; t < 3; ++t) {
+    const DifficultyTercile& q = d.terciles[t];
+    std::string h = std::string(kNames[t]) + ": " + std::to_string(q.scenes) + " scenes";
+    if (q.scenes) h += ", " + fixed(q.metric_min, 3) + " .. " + fixed(q.metric_max, 3);
+    terciles.header.push_back(h + ", success % [95 % CI]");
+  }
+  terciles.header.emplace_back("Spearman ρ (scenes)");
+  for (const VariantDifficulty& v : d.variants) {
+    std::vector<std::string> row{v.variant};
+    for (const RateEstimate& r : v.success) row.push_back(percent_ci(r));
+    row.push_back(std::isnan(v.spearman) ? "n/a (" + std::to_string(v.scenes) + ")"
+                                         : fixed(v.spearman, 3) + " (" + std::to_string(v.scenes) + ")");
+    terciles.rows.push_back(std::move(row));
+  }
+  terciles.note = "The run's scenes ranked by " + d.metric + " (" + harder +
+                  " is harder; ties by scene set and seed) and cut into thirds; success over each third's "
+                  "episodes. ρ: Spearman's rank correlation of " + d.metric +
+                  " with the variant's per-scene success rate (scripts/difficulty_report.py gives every metric).";
+  if (d.scenes_without_line || d.scenes_without_value)
+    terciles.note += " Left out: " + std::to_string(d.scenes_without_line) + " of " + std::to_string(d.scenes) +
+                     " scenes without a line in scenes.jsonl, " + std::to_string(d.scenes_without_value) +
+                     " whose " + d.metric + " is null.";
+  return {sets, terciles};
+}
+
 // ---- Markdown --------------------------------------------------------------
 
 std::string md_cell(const std::string& s) {
@@ -213,7 +257,7 @@ void md_table(std::string& out, const Table& t) {
 
 std::string tex_escape(const std::string& s) {
   static constexpr std::pair<std::string_view, std::string_view> kSymbols[] = {
-      {"±", "$\\pm$"}, {"Δ", "$\\Delta$"}, {"²", "$^2$"}, {"⁵", "$^5$"}};
+      {"±", "$\\pm$"}, {"Δ", "$\\Delta$"}, {"ρ", "$\\rho$"}, {"²", "$^2$"}, {"⁵", "$^5$"}};
   std::string out;
   for (std::size_t i = 0; i < s.size();) {
     bool replaced = false;
@@ -262,17 +306,21 @@ void tex_table(std::string& out, const Table& t) {
 
 }  // namespace
 
-std::string tables_markdown(const Summary& summary, const nlohmann::json& provenance) {
+std::string tables_markdown(const Summary& summary, const nlohmann::json& provenance,
+                            const DifficultySummary* difficulty) {
   std::string out = "<!--\nprovenance:\n" + format_detail::provenance_text(provenance) + "\n-->\n\n";
   for (const auto& sec : build_sections(summary)) {
     md_table(out, sec.groups);
     if (sec.causes.header.size() > 3) md_table(out, sec.causes);
     if (!sec.comparisons.rows.empty()) md_table(out, sec.comparisons);
   }
+  if (difficulty)
+    for (const Table& t : difficulty_tables(*difficulty)) md_table(out, t);
   return out;
 }
 
-std::string tables_latex(const Summary& summary, const nlohmann::json& provenance) {
+std::string tables_latex(const Summary& summary, const nlohmann::json& provenance,
+                         const DifficultySummary* difficulty) {
   std::string out = format_detail::prefix_lines("provenance: " + format_detail::provenance_text(provenance), "% ");
   out += "\n";
   for (const auto& sec : build_sections(summary)) {
@@ -280,6 +328,8 @@ std::string tables_latex(const Summary& summary, const nlohmann::json& provenanc
     if (sec.causes.header.size() > 3) tex_table(out, sec.causes);
     if (!sec.comparisons.rows.empty()) tex_table(out, sec.comparisons);
   }
+  if (difficulty)
+    for (const Table& t : difficulty_tables(*difficulty)) tex_table(out, t);
   return out;
 }
 

@@ -166,8 +166,12 @@ void write_obj(const Forest& forest, const std::string& path, const ObjOptions& 
     mesh.vertices.clear();
     mesh.triangles.clear();
   };
-  std::fprintf(out, "# rappids-bench forest: %zu trees, %zu cones, %zu bushes; metres, z up\n",
-               forest.trees.size(), forest.geometry.cones.size(), forest.geometry.spheres.size());
+  if (forest.geometry.mesh.empty())
+    std::fprintf(out, "# rappids-bench forest: %zu trees, %zu cones, %zu bushes; metres, z up\n",
+                 forest.trees.size(), forest.geometry.cones.size(), forest.geometry.spheres.size());
+  else
+    std::fprintf(out, "# rappids-bench mesh scene: %zu mesh triangles, %zu cones, %zu spheres; metres, z up\n",
+                 forest.geometry.mesh.triangles.size(), forest.geometry.cones.size(), forest.geometry.spheres.size());
   std::vector<bool> in_tree(forest.geometry.cones.size(), false);
   for (const auto& t : forest.trees) {
     for (std::uint32_t c = t.first_cone; c < t.first_cone + t.cone_count && c < forest.geometry.cones.size(); ++c) {
@@ -184,6 +188,11 @@ void write_obj(const Forest& forest, const std::string& path, const ObjOptions& 
   for (std::size_t k = 0; k < forest.geometry.spheres.size(); ++k) {
     append_sphere_mesh(forest.geometry.spheres[k], options.sphere_slices, options.sphere_stacks, mesh);
     flush("bush_" + std::to_string(k));
+  }
+  if (!forest.geometry.mesh.empty()) {  // a mesh scene's triangles, at the float precision they are rendered at
+    mesh = forest.geometry.mesh;
+    for (Eigen::Vector3d& v : mesh.vertices) v = v.cast<float>().cast<double>();
+    flush("mesh");
   }
   if (options.ground) {
     append_ground_mesh(forest, options.flat_ground_margin, mesh);

@@ -2,7 +2,9 @@
 // Wavefront OBJ export of a Forest (opens in MeshLab and Blender) that is
 // the world the renderer casts rays into, as nearly as triangles can be:
 // each tree as one object ("o tree_<index>") of frustums with both caps,
-// bushes as UV spheres ("o bush_<k>"), and the ground ("o ground"). The
+// bushes as UV spheres ("o bush_<k>"), a mesh scene's triangles ("o mesh",
+// its vertices rounded to float as Embree renders them, written to 1 um)
+// and the ground ("o ground"). The
 // meshes of the shapes are circumscribed: every face lies on or outside the
 // analytic surface (a frustum's sides are tangent to it along a line, a
 // sphere's faces touch it at most), so the mesh holds the solid and no

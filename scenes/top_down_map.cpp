@@ -1,8 +1,11 @@
 #include "scenes/top_down_map.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "scenes/png_io.hpp"
 
@@ -58,7 +61,107 @@ void draw_world_disc(TopDownMap& map, const Eigen::Vector2d& centre, double radi
   });
 }
 
+/// The polygon of triangle (a, b, c) with z >= z0 (keep_above) or z <= z0
+/// (Sutherland-Hodgman against one plane).
+std::vector<Eigen::Vector3d> clip_z(const std::vector<Eigen::Vector3d>& poly, double z0, bool keep_above) {
+  std::vector<Eigen::Vector3d> out;
+  const auto inside = [&](const Eigen::Vector3d& p) { return keep_above ? p.z() >= z0 : p.z() <= z0; };
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector3d& p = poly[i];
+    const Eigen::Vector3d& q = poly[(i + 1) % poly.size()];
+    const bool pin = inside(p), qin = inside(q);
+    if (pin) out.push_back(p);
+    if (pin != qin) {  // the edge crosses z0 (p.z != q.z here)
+      const double t = (z0 - p.z()) / (q.z() - p.z());
+      Eigen::Vector3d x = p + t * (q - p);
+      x.z() = z0;
+      out.push_back(x);
+    }
+  }
+  return out;
+}
+
+/// Separating-axis test of a convex xy polygon (possibly a segment or a
+/// point) against the closed box [lo, hi].
+bool convex_meets_box(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  Eigen::Vector2d pmin = poly[0], pmax = poly[0];
+  for (const auto& p : poly) {
+    pmin = pmin.cwiseMin(p);
+    pmax = pmax.cwiseMax(p);
+  }
+  if (pmin.x() > hi.x() || pmax.x() < lo.x() || pmin.y() > hi.y() || pmax.y() < lo.y()) return false;
+  const std::array<Eigen::Vector2d, 4> corners = {lo, Eigen::Vector2d(hi.x(), lo.y()), hi, Eigen::Vector2d(lo.x(), hi.y())};
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - poly[i];
+    if (e.x() == 0.0 && e.y() == 0.0) continue;
+    const Eigen::Vector2d n(-e.y(), e.x());
+    double a0 = n.dot(poly[0]), a1 = a0;
+    for (const auto& p : poly) {
+      a0 = std::min(a0, n.dot(p));
+      a1 = std::max(a1, n.dot(p));
+    }
+    double b0 = n.dot(corners[0]), b1 = b0;
+    for (const auto& c : corners) {
+      b0 = std::min(b0, n.dot(c));
+      b1 = std::max(b1, n.dot(c));
+    }
+    if (a0 > b1 || a1 < b0) return false;
+  }
+  return true;
+}
+
+/// The xy projection of triangle (a, b, c) clipped to the slab [z_lo, z_hi]; empty if none of it is inside.
+std::vector<Eigen::Vector2d> slab_footprint(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                            const Eigen::Vector3d& c, double z_lo, double z_hi) {
+  std::vector<Eigen::Vector3d> poly = clip_z(clip_z({a, b, c}, z_lo, true), z_hi, false);
+  std::vector<Eigen::Vector2d> xy;
+  xy.reserve(poly.size());
+  for (const auto& p : poly) xy.push_back(p.head<2>());
+  return xy;
+}
+
+/// Paints every pixel whose square the footprint meets (kMeshOther pixels
+/// may be repainted kMesh; kMesh ones stay).
+void draw_footprint(TopDownMap& map, const std::vector<Eigen::Vector2d>& poly, Rgb colour) {
+  if (poly.empty()) return;
+  Eigen::Vector2d pmin = poly[0], pmax = poly[0];
+  for (const auto& p : poly) {
+    pmin = pmin.cwiseMin(p);
+    pmax = pmax.cwiseMax(p);
+  }
+  const Eigen::Vector2d p0 = map.to_pixel({pmin.x(), pmax.y()}), p1 = map.to_pixel({pmax.x(), pmin.y()});
+  const auto index = [](double v, int n) { return static_cast<int>(std::clamp(std::floor(v), -2.0, static_cast<double>(n) + 1)); };
+  // One pixel more on each side than the box's floor: the test below decides (touching counts).
+  const int c0 = std::max(0, index(p0.x(), map.image.width) - 1);
+  const int c1 = std::min(map.image.width - 1, index(p1.x(), map.image.width) + 1);
+  const int r0 = std::max(0, index(p0.y(), map.image.height) - 1);
+  const int r1 = std::min(map.image.height - 1, index(p1.y(), map.image.height) + 1);
+  for (int row = r0; row <= r1; ++row)
+    for (int col = c0; col <= c1; ++col) {
+      if (colour == MapColours::kMeshOther && map.image.at(col, row) == MapColours::kMesh) continue;
+      const auto [lo, hi] = map.pixel_cell(col, row);
+      if (convex_meets_box(poly, lo, hi)) map.image.set(col, row, colour);
+    }
+}
+
+void draw_mesh(TopDownMap& map, const TriangleMesh& mesh) {
+  constexpr double kAll = std::numeric_limits<double>::infinity();
+  for (const bool in_band : {false, true}) {
+    for (const auto& t : mesh.triangles) {
+      const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+      if (in_band) draw_footprint(map, slab_footprint(a, b, c, map.band_z_lo, map.band_z_hi), MapColours::kMesh);
+      else draw_footprint(map, slab_footprint(a, b, c, -kAll, kAll), MapColours::kMeshOther);
+    }
+  }
+}
+
 }  // namespace
+
+bool triangle_slab_meets_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                             double z_lo, double z_hi, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const std::vector<Eigen::Vector2d> poly = slab_footprint(a, b, c, z_lo, z_hi);
+  return !poly.empty() && convex_meets_box(poly, lo, hi);
+}
 
 RgbImage::RgbImage(int w, int h, Rgb fill) : width(w), height(h), rgb(static_cast<std::size_t>(w) * h * 3) {
   for (std::size_t i = 0; i < rgb.size(); i += 3) {
@@ -87,6 +190,7 @@ void TopDownMapOptions::validate() const {
   if (!(pixels_per_metre > 0.0) || !std::isfinite(pixels_per_metre)) bad("pixels_per_metre", pixels_per_metre);
   if (!(margin >= 0.0) || !std::isfinite(margin)) bad("margin", margin);
   if (!(clearing_radius >= 0.0) || !std::isfinite(clearing_radius)) bad("clearing_radius", clearing_radius);
+  if (!(band_margin >= 0.0) || !std::isfinite(band_margin)) bad("band_margin", band_margin);
 }
 
 TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
@@ -103,6 +207,8 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
   map.pixels_per_metre = ppm;
   map.top_left = Eigen::Vector2d(lo.x(), hi.y());
   map.image = RgbImage(static_cast<int>(w), static_cast<int>(h), MapColours::kOutside);
+  map.band_z_lo = std::min(forest.mission.start.z(), forest.mission.goal.z()) - options.band_margin;
+  map.band_z_hi = std::max(forest.mission.start.z(), forest.mission.goal.z()) + options.band_margin;
 
   // Ground inside the area; rough ground shaded by height (darker = lower).
   const Ground& g = forest.geometry.ground;
@@ -131,6 +237,7 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
     draw_world_disc(map, forest.mission.start.head<2>(), options.clearing_radius, MapColours::kClearing);
     draw_world_disc(map, forest.mission.goal.head<2>(), options.clearing_radius, MapColours::kClearing);
   }
+  draw_mesh(map, forest.geometry.mesh);
   for (const auto& s : forest.geometry.spheres) draw_world_disc(map, s.center.head<2>(), s.radius, MapColours::kBush);
   // Branches under trunks: every cone that is not the first of its tree.
   std::vector<bool> is_trunk(forest.geometry.cones.size(), false);

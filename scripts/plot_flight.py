@@ -3,7 +3,7 @@
 
 usage: scripts/plot_flight.py EPISODE_JSON [OUT_DIR]
 
-Fig. 8  path over the trees seen from above        -> fig8_path.png
+Fig. 8  path over the trees (or a mesh scene's triangles) seen from above -> fig8_path.png
 Fig. 9  position versus time                       -> fig9_position.png
 Fig. 10 per-axis velocity with the v_max lines     -> fig10_velocity.png
 Fig. 11 candidates sampled / better than current   -> fig11_candidates.png
@@ -18,6 +18,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_drawing  # noqa: E402
 
 
 def frames_array(frames, key):
@@ -62,6 +65,12 @@ def main():
             ax.plot([ax_, bx], [ay, by], color="peru", lw=1.0, alpha=0.6)  # branch
     for s in doc["forest"]["spheres"]:
         ax.add_patch(plt.Circle((s[0], s[1]), s[3], color="olivedrab", alpha=0.5))
+    if doc["forest"].get("mesh"):  # a mesh scene: triangles within 1 m of the flown heights dark
+        area_lo, area_hi = doc["forest"]["area_min"], doc["forest"]["area_max"]
+        z = p_true[:, 2][~np.isnan(p_true[:, 2])]
+        scene_drawing.draw_mesh(ax, doc["forest"]["mesh"], area_lo, area_hi, z.min() - 1.0, z.max() + 1.0)
+        ax.set_xlim(area_lo[0], area_hi[0])
+        ax.set_ylim(area_lo[1], area_hi[1])
     ax.plot(p_true[:, 0], p_true[:, 1], "r-", lw=1.5, label="path")
     ax.plot(*start[:2], "bo", label="start")
     ax.plot(*goal[:2], "go", label="goal")

@@ -4,7 +4,8 @@
 usage: scripts/plot_gallery.py GALLERY_DIR
 
 For every episode of GALLERY_DIR/gallery.json, GALLERY_DIR/<stem>.png:
-  left   top-down: the forest (shapes reaching the flight heights dark), start
+  left   top-down: the scene (shapes and mesh triangles reaching the flight
+         heights dark), start
          and goal, the true path, the trajectory tracked at the end (bold from
          its start), the contact point (x) and the field of view of the frame
          shown;
@@ -31,6 +32,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import scene_drawing  # noqa: E402
 
 
 def border_arrow(width, height, cx, cy, du, dv, length=0.25):
@@ -96,7 +100,11 @@ def view_window(doc):
 
 def draw_forest(ax, forest, lo, hi, z_lo, z_hi):
     """The shapes inside the window, as two patch collections: those reaching
-    the flight heights [z_lo, z_hi] dark, the rest light."""
+    the flight heights [z_lo, z_hi] dark, the rest light; a mesh scene's
+    triangles the same way (scene_drawing.py: the part of each triangle
+    within those heights dark)."""
+    scene_drawing.draw_mesh(ax, forest.get("mesh"), lo, hi, z_lo, z_hi, near_colour="#555555",
+                            far_colour="#d9d9d9", zorder=1)
     patches = {True: [], False: []}
     for c in forest.get("cones", []):
         ax_, ay, az, bx, by, bz, ra, rb = c

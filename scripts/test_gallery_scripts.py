@@ -5,7 +5,9 @@ the scripts (rappids_records.END_CAUSES against metrics/end_cause.cpp), the
 table of scripts/paper_effects.py on synthetic paired records, the causes
 stacked bars of scripts/plot_suite.py, and scripts/plot_gallery.py: the
 border arrow against brute force, the depth PNG's scale, and a whole gallery
-drawn from a synthetic episode."""
+drawn from a synthetic episode; scripts/scene_drawing.py's slab clipping of a
+mesh scene's triangles against brute force, and the gallery and
+scripts/plot_flight.py drawing a mesh scene."""
 
 import importlib.util
 import json
@@ -35,6 +37,7 @@ def load(name):
 
 plot_gallery = load("plot_gallery")
 plot_suite = load("plot_suite")
+scene_drawing = load("scene_drawing")
 
 
 class CauseListTest(unittest.TestCase):
@@ -180,7 +183,7 @@ class PlotGalleryTest(unittest.TestCase):
             self.assertTrue(np.isnan(d[0, 0]))
             np.testing.assert_allclose(d[~np.isnan(d)], mm[mm > 0] * 1e-3, rtol=0, atol=1e-12)
 
-    def test_draws_a_gallery_and_writes_its_index(self):
+    def synthetic(self):
         W, H, fx, cx, cy = 80, 60, 50.0, 40.0, 30.0
         # Camera at the origin looking along +x (C: x right = -y_W, y down = -z_W, z forward = +x_W).
         R = [[0, 0, 1], [-1, 0, 0], [0, -1, 0]]
@@ -215,14 +218,22 @@ class PlotGalleryTest(unittest.TestCase):
                             "keys": [doc["key"]]}],
                  "episodes": [{"key": doc["key"], "variant": "paper", "scene_set": "rho0.1", "end": "collision",
                                "cause": "outside-fov", "file": "ep.json", "replay_match": True}]}
+        return doc, index
+
+    def draw(self, tmp, doc, index):
+        H, W = doc["frame"]["intrinsics"]["height"], doc["frame"]["intrinsics"]["width"]
+        with open(os.path.join(tmp, "gallery.json"), "w") as f:
+            json.dump(index, f)
+        with open(os.path.join(tmp, "ep.json"), "w") as f:
+            json.dump(doc, f)
+        write_png16(os.path.join(tmp, "ep.depth.png"), np.full((H, W), 4000, dtype=np.uint16))
+        subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gallery.py"), tmp], check=True,
+                       capture_output=True, timeout=120)
+
+    def test_draws_a_gallery_and_writes_its_index(self):
+        doc, index = self.synthetic()
         with tempfile.TemporaryDirectory() as tmp:
-            with open(os.path.join(tmp, "gallery.json"), "w") as f:
-                json.dump(index, f)
-            with open(os.path.join(tmp, "ep.json"), "w") as f:
-                json.dump(doc, f)
-            write_png16(os.path.join(tmp, "ep.depth.png"), np.full((H, W), 4000, dtype=np.uint16))
-            subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gallery.py"), tmp], check=True,
-                           capture_output=True, timeout=120)
+            self.draw(tmp, doc, index)
             with open(os.path.join(tmp, "index.md")) as f:
                 md = f.read()
             self.assertGreater(os.path.getsize(os.path.join(tmp, "ep.png")), 5000)
@@ -231,12 +242,120 @@ class PlotGalleryTest(unittest.TestCase):
         self.assertIn("12 px outside the image", md)
         self.assertIn("![rho0.1/s1/e0/paper](ep.png)", md)
 
+    def test_draws_a_mesh_scene(self):
+        # The synthetic episode of test_draws_a_gallery_and_writes_its_index
+        # in a mesh scene: a box and a lintel above the flight heights.
+        doc, index = self.synthetic()
+        doc["density"] = None
+        doc["forest"] = {"cones": [], "spheres": [], "mesh": box_mesh([(2, 3, 0, 3, 5, 4), (6, -2, 2.6, 7, 2, 3.2)])}
+        with tempfile.TemporaryDirectory() as tmp:
+            self.draw(tmp, doc, index)
+            self.assertGreater(os.path.getsize(os.path.join(tmp, "ep.png")), 5000)
+
     def test_refuses_a_directory_without_gallery(self):
         with tempfile.TemporaryDirectory() as tmp:
             r = subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_gallery.py"), tmp],
                                capture_output=True, text=True, timeout=60)
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("not a gallery", r.stderr)
+
+
+def box_mesh(boxes):
+    """Closed boxes (x0, y0, z0, x1, y1, z1) as episode-file mesh JSON."""
+    vs, ts = [], []
+    for x0, y0, z0, x1, y1, z1 in boxes:
+        b = len(vs)
+        vs += [[x, y, z] for z in (z0, z1) for y in (y0, y1) for x in (x0, x1)]
+        for q in ((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)):
+            ts += [[b + q[0], b + q[1], b + q[2]], [b + q[0], b + q[2], b + q[3]]]
+    return {"vertices": vs, "triangles": ts}
+
+
+def polygon_area(poly):
+    return 0.5 * abs(sum(poly[i][0] * poly[(i + 1) % len(poly)][1] - poly[(i + 1) % len(poly)][0] * poly[i][1]
+                         for i in range(len(poly))))
+
+
+def in_convex(poly, p, tol=1e-9):
+    """p in the convex polygon (either orientation; a segment or point: within tol of it)."""
+    if len(poly) >= 3 and polygon_area(poly) > 1e-12:
+        signs = set()
+        for i in range(len(poly)):
+            a, b = poly[i], poly[(i + 1) % len(poly)]
+            c = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+            if abs(c) > tol * max(1.0, math.hypot(b[0] - a[0], b[1] - a[1])):
+                signs.add(c > 0)
+        return len(signs) <= 1
+    # degenerate: distance to the segment through the extreme points
+    a, b = min(poly), max(poly)
+    ab = (b[0] - a[0], b[1] - a[1])
+    L2 = ab[0] ** 2 + ab[1] ** 2
+    t = 0.0 if L2 == 0 else max(0.0, min(1.0, ((p[0] - a[0]) * ab[0] + (p[1] - a[1]) * ab[1]) / L2))
+    return math.hypot(a[0] + t * ab[0] - p[0], a[1] + t * ab[1] - p[1]) <= 1e-6
+
+
+class SceneDrawingTest(unittest.TestCase):
+    def test_clip_to_slab_against_dense_samples(self):
+        rng = random.Random(11)
+        n = 60
+        for case in range(300):
+            tri = [[rng.uniform(-2, 2), rng.uniform(-2, 2), rng.uniform(-1, 3)] for _ in range(3)]
+            if case % 5 == 0:  # vertical: its projection is a segment
+                s_ = rng.uniform(-1, 2)
+                tri[2][0] = tri[0][0] + s_ * (tri[1][0] - tri[0][0])
+                tri[2][1] = tri[0][1] + s_ * (tri[1][1] - tri[0][1])
+            z_lo = rng.uniform(-0.5, 2)
+            z_hi = z_lo + rng.uniform(0, 1.5)
+            poly = scene_drawing.clip_to_slab(tri, z_lo, z_hi)
+            inside = total = 0
+            for i in range(n + 1):
+                for j in range(n + 1 - i):
+                    u, v = i / n, j / n
+                    w = 1 - u - v
+                    p = [u * tri[0][k] + v * tri[1][k] + w * tri[2][k] for k in range(3)]
+                    total += 1
+                    if z_lo <= p[2] <= z_hi:
+                        inside += 1
+                        self.assertTrue(poly and in_convex(poly, p[:2], 1e-7), (case, p, poly))
+            if not poly:
+                self.assertEqual(inside, 0, case)
+                continue
+            for q in poly:  # every vertex lies on the triangle's projection
+                self.assertTrue(in_convex([t[:2] for t in tri], q, 1e-7), (case, q))
+            proj = polygon_area([t[:2] for t in tri])
+            if case % 5 and proj > 0.05 and inside > 200:
+                # area share of the slab part: the grid's share, to the grid's resolution
+                self.assertAlmostEqual(polygon_area(poly) / proj, inside / total, delta=0.06, msg=case)
+
+    def test_footprints_near_and_far(self):
+        mesh = box_mesh([(2, 3, 0, 3, 5, 4), (6, -2, 2.6, 7, 2, 3.2), (40, 0, 0, 41, 1, 1)])
+        near, far = scene_drawing.mesh_footprints(mesh, (0, -5), (20, 6), 0.5, 2.5)
+        self.assertEqual(len(far), 24)   # the third box is outside the window
+        self.assertEqual(len(near), 8)  # the first box's 4 walls (2 triangles each) cut to the band; not its
+        #                                  bottom (z = 0) and top (z = 4), nor the lintel (z 2.6 .. 3.2)
+        # Every near polygon belongs to the first box (the lintel is above the band).
+        for poly in near:
+            self.assertTrue(all(2 - 1e-9 <= x <= 3 + 1e-9 and 3 - 1e-9 <= y <= 5 + 1e-9 for x, y in poly))
+
+
+class PlotFlightTest(unittest.TestCase):
+    def test_draws_a_mesh_scene_flight(self):
+        frames = [{"t_s": 0.1 * k, "p_WB_est": [0.5 * k, 0, 1.5], "v_WB_est": [1, 0, 0],
+                   "p_WB_true": [0.5 * k, 0.01, 1.5], "planned": k % 3 == 0, "candidates_sampled": 100 + k,
+                   "candidates_better": k % 2} for k in range(30)]
+        doc = {"provenance": {"git_commit": "abc", "command": "fly"},
+               "scene": {"family": "mesh", "seed": 1}, "variant": {"name": "paper", "v_max_mps": 3.0},
+               "episode": {"frames": frames, "end": "timeout", "end_time_s": 3.0},
+               "forest": {"cones": [], "spheres": [], "area_min": [-5, -8], "area_max": [35, 8],
+                          "start": [0, 0, 1.5], "goal": [30, 0, 1.5],
+                          "mesh": box_mesh([(10, -6, 0, 10.4, -2, 4), (20, -3, 2.6, 20.4, 3, 3.2)])}}
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "episode.json")
+            with open(path, "w") as f:
+                json.dump(doc, f)
+            subprocess.run(["/usr/bin/python3", os.path.join(HERE, "plot_flight.py"), path], check=True,
+                           capture_output=True, timeout=120)
+            self.assertGreater(os.path.getsize(os.path.join(tmp, "fig8_path.png")), 5000)
 
 
 if __name__ == "__main__":

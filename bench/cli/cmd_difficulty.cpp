@@ -5,7 +5,7 @@
 // are):
 //
 //   {"schema": "rappids-bench.scene-difficulty.v1", "suite": ..., "scene_set": ...,
-//    "scene_seed": ..., "density": ..., "config": {...}, "metrics": {...}}
+//    "scene_seed": ..., "density": ... (null for a mesh scene set), "config": {...}, "metrics": {...}}
 //
 // Given a run directory, the suite is the file its run.json names (or
 // --suite; it must resolve to the run's suite) and the default output is
@@ -29,7 +29,6 @@
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "metrics/difficulty/scene_difficulty.hpp"
-#include "scenes/forest_generator.hpp"
 #include "scenes/ground_truth.hpp"
 
 namespace rappids::cli {
@@ -113,14 +112,14 @@ int run_difficulty(const DifficultyCliOptions& o) {
   for (std::size_t i = 0; i < scenes.size(); ++i) {
     try {
       const SuiteSceneSet& set = suite.scene_sets[scenes[i].set];
-      const Forest forest = generate_forest(set.spec, scenes[i].seed);
+      const Forest forest = suite.scene(scenes[i].set, scenes[i].seed);  // a forest or a mesh scene
       const GroundTruth truth{forest.geometry};
       const DifficultyConfig cfg = config_for_set(suite, scenes[i].set);
       nlohmann::json line{{"schema", "rappids-bench.scene-difficulty.v1"},
                           {"suite", suite.name},
                           {"scene_set", set.name},
                           {"scene_seed", scenes[i].seed},
-                          {"density", set.spec.density},
+                          {"density", set.mesh ? nlohmann::json(nullptr) : nlohmann::json(set.spec.density)},
                           {"config", difficulty_config_json(cfg)},
                           {"metrics", difficulty_json(scene_difficulty(truth, forest.mission, cfg))}};
       lines[i] = line.dump();

@@ -11,8 +11,9 @@
 //     key, variant, scene_set, end, cause, end_time_s, record (the replayed
 //     record without frames: the recorded one where replay.match says they
 //     compare equal, with causes even for v1 recordings), replay {match,
-//     difference} (comparable_views, as replay --compare), forest
-//     (forest_json), physical_radius_m, path_W [[t, x, y, z]] (true body
+//     difference} (comparable_views, as replay --compare), density (null
+//     for a mesh scene set), forest (forest_json: a mesh scene's triangles
+//     too), physical_radius_m, path_W [[t, x, y, z]] (true body
 //     path, every 20 ms, ending at the contact), contact (null or {t_s, body_W,
 //     surface_W}), tracked (null or {frame, t0_s, duration_s, body_W [[t, x, y, z]]}:
 //     the body trajectory tracked at the end), frame (null or the frame shown:
@@ -185,7 +186,7 @@ nlohmann::json episode_document(const GalleryPlan& plan, const SuiteEpisode& e, 
   doc["key"] = e.key;
   doc["variant"] = plan.suite.variants[e.variant_index].name;
   doc["scene_set"] = set.name;
-  doc["density"] = set.spec.density;
+  doc["density"] = set.mesh ? nlohmann::json(nullptr) : nlohmann::json(set.spec.density);  // a mesh set has none
   for (const char* k : {"end", "cause", "end_time_s", "end_message"}) doc[k] = recorded.value(k, nlohmann::json());
   nlohmann::json rec = recorded;
   rec.erase("frames");

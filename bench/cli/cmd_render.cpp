@@ -1,4 +1,5 @@
-// `rappids-bench render`: depth images of one forest scene along the straight
+// `rappids-bench render`: depth images of one scene (a forest of the options,
+// or a scene of a suite's scene set, forest or mesh) along the straight
 // flight line (or along poses from a CSV file), as 16-bit PNGs in mm with
 // false-colour previews and a render.json record (poses, camera, timing,
 // provenance).
@@ -264,7 +265,6 @@ double elapsed_ms(std::chrono::steady_clock::time_point since) {
 
 void run_render(const RenderOptions& o) {
   // Resolve and validate everything before writing anything.
-  const ForestSpec spec = o.scene.spec();
   std::vector<Pose> poses;
   if (!o.poses_file.empty()) poses = read_poses_csv(o.poses_file);
   const DepthCameraSpec cam_spec = resolve_camera(o);
@@ -272,7 +272,8 @@ void run_render(const RenderOptions& o) {
   const bool skip_near = (o.near_obstacle.empty() ? (o.poses_file.empty() ? "skip" : "report") : o.near_obstacle) == "skip";
 
   const auto t_build = std::chrono::steady_clock::now();
-  const Forest forest = generate_forest(spec, o.scene.seed);
+  const SelectedScene selected = o.scene.resolve();  // a forest of the options, or a suite's scene (forest or mesh)
+  const Forest& forest = selected.forest;
   const double generate_ms = elapsed_ms(t_build);
   const auto t_bvh = std::chrono::steady_clock::now();
   const EmbreeDevice device;
@@ -347,14 +348,13 @@ void run_render(const RenderOptions& o) {
   const PinholeIntrinsics& K = cam_spec.intrinsics;
   nlohmann::json j;
   j["command"] = "render";
-  j["scene"] = {{"family", o.scene.family},
-                {"seed", o.scene.seed},
-                {"spec", forest_spec_to_json(spec)},
-                {"tree_count", forest.trees.size()},
-                {"cone_count", forest.geometry.cones.size()},
-                {"bush_count", forest.geometry.spheres.size()},
-                {"start", vec3(forest.mission.start)},
-                {"goal", vec3(forest.mission.goal)}};
+  j["scene"] = selected.to_json();
+  j["scene"]["tree_count"] = forest.trees.size();
+  j["scene"]["cone_count"] = forest.geometry.cones.size();
+  j["scene"]["bush_count"] = forest.geometry.spheres.size();
+  j["scene"]["start"] = vec3(forest.mission.start);
+  j["scene"]["goal"] = vec3(forest.mission.goal);
+  if (selected.is_mesh()) j["scene"]["mesh_triangle_count"] = forest.geometry.mesh.triangles.size();
   j["camera"] = {{"width", K.width},
                  {"height", K.height},
                  {"fx", K.fx},
@@ -389,8 +389,9 @@ void run_render(const RenderOptions& o) {
   j["provenance"]["embree_config"] = device.config();
   j["provenance"]["cone_kernel_isa"] = scene.kernel_isa();
   write_text_file_atomic((dir / "render.json").string(), j.dump(2) + "\n");
-  std::cout << "render: " << frames.size() << " frames of " << o.scene.family << " seed " << o.scene.seed << " ("
-            << forest.trees.size() << " trees)";
+  std::cout << "render: " << frames.size() << " frames of " << selected.name << " seed " << selected.seed << " (";
+  if (selected.is_mesh()) std::cout << forest.geometry.mesh.triangles.size() << " mesh triangles)";
+  else std::cout << forest.trees.size() << " trees)";
   if (!near.empty()) std::cout << ", " << near.size() << " poses near an obstacle" << (skip_near ? " skipped" : "");
   std::cout << ", median " << sorted[sorted.size() / 2] << " ms/frame -> " << dir.string() << "\n";
 }

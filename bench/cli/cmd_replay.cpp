@@ -179,7 +179,8 @@ int replay_and_compare(const ReplayPlan& plan, const StrategyRegistry& registry,
     if (o.frames) config.settings.record_frames = true;
 
     const Forest forest = plan.suite.scene(e.scene_set_index, e.scene_seed);
-    nlohmann::json doc = episode_file_json(command_line, EpisodeScene{set.family, e.scene_seed, set.spec},
+    const EpisodeScene scene = episode_scene_of(set, e.scene_seed);
+    nlohmann::json doc = episode_file_json(command_line, scene,
                                            plan.suite.variants[e.variant_index], config, forest, r.record);
     doc["suite"] = {{"name", plan.suite.name},   {"source", plan.suite.source},   {"key", e.key},
                     {"scene_set", set.name},     {"episode_seed", e.episode_seed}};
@@ -211,7 +212,7 @@ int replay_and_compare(const ReplayPlan& plan, const StrategyRegistry& registry,
     write_text_file_atomic(file.string(), doc.dump() + "\n");
     if (!r.frames.empty())
       write_path_map_png(plan.out / (episode_file_stem(e.key) + ".path_map.png"), forest, r.frames,
-                         set.spec.clearing_radius);
+                         scene.clearing_radius());
     std::cout << status << " " << e.key << " (" << r.record.value("end", "?");
     if (r.record.value("end_time_s", nlohmann::json()).is_number())
       std::cout << " at " << r.record["end_time_s"].get<double>() << " s";

@@ -1,5 +1,6 @@
-// `rappids-bench scene`: generate one forest and export it (OBJ, top-down
-// map PNG, and a JSON record of the resolved spec with provenance).
+// `rappids-bench scene`: one scene (a forest of the options, or a scene of
+// a suite's scene set, forest or mesh) exported: OBJ, top-down map PNG, and
+// a JSON record of the resolved spec (or mesh spec) with provenance.
 #include <algorithm>
 #include <cstdint>
 #include <filesystem>
@@ -15,9 +16,6 @@
 #include "bench/cli/commands.hpp"
 #include "bench/cli/scene_options.hpp"
 #include "bench/harness/provenance.hpp"
-#include "scenes/forest_generator.hpp"
-#include "scenes/forest_spec.hpp"
-#include "scenes/forest_spec_json.hpp"
 #include "scenes/obj_export.hpp"
 #include "scenes/top_down_map.hpp"
 
@@ -35,8 +33,8 @@ nlohmann::json vec3(const Eigen::Vector3d& v) { return nlohmann::json::array({v.
 
 void run_scene(const SceneOptions& o) {
   // Resolve and validate everything before writing anything.
-  const ForestSpec spec = o.scene.spec();
-  const Forest forest = generate_forest(spec, o.scene.seed);
+  const SelectedScene selected = o.scene.resolve();
+  const Forest& forest = selected.forest;
 
   const std::filesystem::path dir(o.out);
   std::error_code ec;
@@ -49,15 +47,13 @@ void run_scene(const SceneOptions& o) {
     files["obj"] = "scene.obj";
   }
   TopDownMapOptions map_options;
-  map_options.clearing_radius = spec.clearing_radius;
+  map_options.clearing_radius = selected.scene.clearing_radius();
+  map_options.show_clearings = !selected.is_mesh();
   write_map_png(top_down_map(forest, map_options), (dir / "map.png").string());
   files["map"] = "map.png";
 
-  nlohmann::json j;
+  nlohmann::json j = selected.to_json();
   j["command"] = "scene";
-  j["family"] = o.scene.family;
-  j["seed"] = o.scene.seed;
-  j["spec"] = forest_spec_to_json(spec);
   j["scene"] = {{"tree_count", forest.trees.size()},
                 {"cone_count", forest.geometry.cones.size()},
                 {"bush_count", forest.geometry.spheres.size()},
@@ -65,11 +61,14 @@ void run_scene(const SceneOptions& o) {
                 {"area_max", {forest.mission.area_max.x(), forest.mission.area_max.y()}},
                 {"start", vec3(forest.mission.start)},
                 {"goal", vec3(forest.mission.goal)}};
+  if (selected.is_mesh()) j["scene"]["mesh_triangle_count"] = forest.geometry.mesh.triangles.size();
   j["files"] = files;
   j["provenance"] = provenance(o.command_line);
   write_text_file_atomic((dir / "scene.json").string(), j.dump(2) + "\n");
-  std::cout << "scene: " << o.scene.family << " seed " << o.scene.seed << ": " << forest.trees.size() << " trees, "
-            << forest.geometry.spheres.size() << " bushes -> " << dir.string() << "\n";
+  std::cout << "scene: " << selected.name << " seed " << selected.seed << ": ";
+  if (selected.is_mesh()) std::cout << forest.geometry.mesh.triangles.size() << " mesh triangles";
+  else std::cout << forest.trees.size() << " trees, " << forest.geometry.spheres.size() << " bushes";
+  std::cout << " -> " << dir.string() << "\n";
 }
 
 
@@ -77,7 +76,9 @@ void run_scene(const SceneOptions& o) {
 
 void add_scene_command(CLI::App& app, const std::string& command_line) {
   auto opts = std::make_shared<SceneOptions>();
-  auto* sub = app.add_subcommand("scene", "Generate one forest scene; write scene.obj, map.png and scene.json");
+  auto* sub = app.add_subcommand("scene",
+                                 "Generate one forest scene (or take one of a suite's scene sets, forest or mesh: "
+                                 "--suite FILE --set NAME --seed N); write scene.obj, map.png and scene.json");
   add_scene_selection(sub, opts->scene);
   sub->add_option("--out", opts->out, "Output directory")->capture_default_str()->check(kNotEmpty);
   sub->add_flag("--no-obj", opts->no_obj, "Do not write scene.obj");

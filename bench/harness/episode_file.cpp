@@ -13,7 +13,7 @@ nlohmann::json forest_json(const Forest& f) {
     cones.push_back({c.a.x(), c.a.y(), c.a.z(), c.b.x(), c.b.y(), c.b.z(), c.ra, c.rb});
   nlohmann::json spheres = nlohmann::json::array();
   for (const Sphere& s : f.geometry.spheres) spheres.push_back({s.center.x(), s.center.y(), s.center.z(), s.radius});
-  return {{"cones_columns", {"ax", "ay", "az", "bx", "by", "bz", "ra", "rb"}},
+  nlohmann::json j = {{"cones_columns", {"ax", "ay", "az", "bx", "by", "bz", "ra", "rb"}},
           {"cones", cones},
           {"spheres_columns", {"x", "y", "z", "r"}},
           {"spheres", spheres},
@@ -21,6 +21,22 @@ nlohmann::json forest_json(const Forest& f) {
           {"area_max", {f.mission.area_max.x(), f.mission.area_max.y()}},
           {"start", {f.mission.start.x(), f.mission.start.y(), f.mission.start.z()}},
           {"goal", {f.mission.goal.x(), f.mission.goal.y(), f.mission.goal.z()}}};
+  if (!f.geometry.mesh.empty()) {
+    nlohmann::json vertices = nlohmann::json::array(), triangles = nlohmann::json::array();
+    for (const Eigen::Vector3d& v : f.geometry.mesh.vertices) {
+      const Eigen::Vector3d r = v.cast<float>().cast<double>();
+      vertices.push_back({r.x(), r.y(), r.z()});
+    }
+    for (const auto& t : f.geometry.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
+    j["mesh"] = {{"vertices", std::move(vertices)}, {"triangles", std::move(triangles)}};
+  }
+  return j;
+}
+
+EpisodeScene episode_scene_of(const SuiteSceneSet& set, std::uint64_t seed) {
+  EpisodeScene scene{set.family, seed, set.spec, set.mesh};
+  if (scene.mesh) scene.family = "mesh";
+  return scene;
 }
 
 nlohmann::json episode_file_json(const std::string& command_line, const EpisodeScene& scene,
@@ -28,7 +44,10 @@ nlohmann::json episode_file_json(const std::string& command_line, const EpisodeS
                                  const nlohmann::json& episode) {
   nlohmann::json j;
   j["provenance"] = provenance(command_line);
-  j["scene"] = {{"family", scene.family}, {"seed", scene.seed}, {"spec", forest_spec_to_json(scene.spec)}};
+  if (scene.mesh)
+    j["scene"] = {{"family", "mesh"}, {"seed", scene.seed}, {"mesh", mesh_scene_spec_to_json(*scene.mesh)}};
+  else
+    j["scene"] = {{"family", scene.family}, {"seed", scene.seed}, {"spec", forest_spec_to_json(scene.spec)}};
   j["variant"] = to_json(variant);
   j["config"] = to_json(config);
   j["forest"] = forest_json(forest);

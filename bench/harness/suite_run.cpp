@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 
@@ -13,6 +14,7 @@
 #include "bench/harness/replay.hpp"
 #include "bench/harness/run_lock.hpp"
 #include "bench/harness/suite_episode.hpp"
+#include "metrics/difficulty_summary.hpp"
 #include "metrics/records.hpp"
 #include "metrics/report.hpp"
 #include "metrics/summary.hpp"
@@ -192,7 +194,12 @@ void write_run_reports(const fs::path& dir) {
                          {"episodes", episodes.size()},
                          {"episodes_total", run.value("episodes_total", 0)},
                          {"report", provenance("report")}};
-  write_reports(dir, summary, prov);
+  // `rappids-bench difficulty RUN_DIR` writes scenes.jsonl beside the records:
+  // the tables then show success by difficulty (without it, nothing changes).
+  std::optional<DifficultySummary> difficulty;
+  if (const fs::path scenes = dir / "scenes.jsonl"; fs::exists(scenes))
+    difficulty = summarize_difficulty(episodes, read_scene_difficulty(scenes));
+  write_reports(dir, summary, prov, difficulty ? &*difficulty : nullptr);
   write_frames_csv_gz(dir / "frames.csv.gz", episodes);
 }
 

@@ -48,7 +48,10 @@ struct RunOptions {
 BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const RunOptions& options);
 
 /// Rebuilds frames.csv.gz, summary.*, tables.* of a run directory from its
-/// episodes.jsonl and run.json alone.
+/// episodes.jsonl and run.json alone, and, where the directory holds a
+/// scenes.jsonl (`rappids-bench difficulty RUN_DIR`), the tables' difficulty
+/// section (metrics/difficulty_summary.hpp; a malformed scenes.jsonl is an
+/// error naming its line, and no report file is replaced).
 void write_run_reports(const std::filesystem::path& dir);
 
 /// The run.json of a run directory (the resolved suite under "suite"); throws

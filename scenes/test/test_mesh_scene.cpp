@@ -511,5 +511,54 @@ TEST(MeshRoundtrip, ExportedForestHasTheSameCollisionsAlongScriptedPaths) {
   fs::remove_all(dir);
 }
 
+TEST(MeshRoundtrip, AMeshSceneExportsItsTrianglesAsRendered) {
+  // The shipped yard (y up, cm) loaded as a scene, written by write_obj and
+  // read back in metres, z up: the same triangles at float precision (to the
+  // 1 um the OBJ is written with), plus the two of the flat ground.
+  const fs::path dir = temp_dir("export");
+  MeshSceneSpec spec;
+  spec.path = std::string(RAPPIDS_TEST_SOURCE_DIR) + "/bench/suites/meshes/yard.obj";
+  spec.import.unit_m = 0.01;
+  spec.import.up = UpAxis::kY;
+  spec.ground_z = -0.25;
+  spec.missions = {MeshMission{{0, 0, 1.5}, {30, 0, 1.5}}};
+  const Forest f = load_mesh_scene(spec, 0);
+  const fs::path file = dir / "yard_scene.obj";
+  write_obj(f, file.string());
+  const TriangleMesh back = import_mesh(file.string());
+  const TriangleMesh& m = f.geometry.mesh;
+  ASSERT_EQ(back.triangles.size(), m.triangles.size() + 2);
+  // Assimp may reorder the objects: match each triangle (any rotation of its
+  // corners, same winding) to one read back, within the OBJ's 1 um and one
+  // float step at 35 m.
+  const double tol = 1e-6 + 4e-6;
+  const auto corner = [](const TriangleMesh& mm, std::size_t t, int k) -> Eigen::Vector3d {
+    return mm.vertices[mm.triangles[t][k % 3]].cast<float>().cast<double>();
+  };
+  std::vector<bool> used(back.triangles.size(), false);
+  std::size_t matched = 0;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    for (std::size_t u = 0; u < back.triangles.size(); ++u) {
+      if (used[u]) continue;
+      bool same = false;
+      for (int rot = 0; rot < 3 && !same; ++rot)
+        same = (corner(back, u, rot) - corner(m, t, 0)).norm() <= tol &&
+               (corner(back, u, rot + 1) - corner(m, t, 1)).norm() <= tol &&
+               (corner(back, u, rot + 2) - corner(m, t, 2)).norm() <= tol;
+      if (same) {
+        used[u] = true;
+        ++matched;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(matched, m.triangles.size());
+  for (std::size_t u = 0; u < back.triangles.size(); ++u) {
+    if (used[u]) continue;
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(corner(back, u, k).z(), -0.25);  // the ground quad
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace rappids

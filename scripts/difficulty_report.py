@@ -54,8 +54,6 @@ METRICS = (
     ("greedy_progress", "1", "lower"),
     ("greedy_reach_share", "1", "lower"),
     ("greedy_min_share", "1", "lower"),
-    ("escape_share", "1", "lower"),
-    ("escape_blocked_fraction", "1", "higher"),
 )
 
 

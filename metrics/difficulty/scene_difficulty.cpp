@@ -34,15 +34,6 @@ void DifficultyConfig::validate() const {
   if (walk_starts < 1) check::fail("DifficultyConfig.walk_starts", "must be >= 1", walk_starts);
   check::non_negative("DifficultyConfig.walk_spread", walk_spread);
   walk_spec().validate();
-  escape_spec().validate();
-}
-
-EscapeArcSpec DifficultyConfig::escape_spec() const {
-  EscapeArcSpec e = escape;
-  e.tan_half_h = view.tan_half_h;
-  e.margin = view.margin;
-  e.radius = physical_radius;
-  return e;
 }
 
 GreedyWalkSpec DifficultyConfig::walk_spec() const {
@@ -86,9 +77,8 @@ SceneDifficulty scene_difficulty(const GroundTruth& truth, const Mission& missio
   }
 
   // Fans along the route: in the slice plane (u, v), rays from each sample.
-  std::vector<double> vis, disp, chard, gaps, share, best, escapes;
-  int blocked = 0, viewed = 0, trapped = 0;
-  const EscapeArcSpec escape = config.escape_spec();
+  std::vector<double> vis, disp, chard, gaps, share, best;
+  int blocked = 0, viewed = 0;
   const auto samples = sample_polyline(route, config.sample_spacing);
   for (const PathSample& s : samples) {
     const auto fan = ray_fan(truth, s.p, slice.u, slice.v, config.rays, cap);
@@ -108,8 +98,6 @@ SceneDifficulty scene_difficulty(const GroundTruth& truth, const Mission& missio
     best.push_back(view.best_depth);
     blocked += view.free_share == 0.0 ? 1 : 0;
     ++viewed;
-    escapes.push_back(escape_share(truth, s.p, f.normalized(), escape));
-    trapped += escapes.back() == 0.0 ? 1 : 0;
   }
   out.path_samples = static_cast<int>(samples.size());
   out.visibility = mean(vis);
@@ -120,8 +108,6 @@ SceneDifficulty scene_difficulty(const GroundTruth& truth, const Mission& missio
   out.view_free_share = mean(share);
   out.view_best_depth = mean(best);
   out.view_blocked_fraction = viewed > 0 ? static_cast<double>(blocked) / viewed : kNaN;
-  out.escape_share = mean(escapes);
-  out.escape_blocked_fraction = viewed > 0 ? static_cast<double>(trapped) / viewed : kNaN;
 
   // The slice: free room and the widest passage.
   double room = 0.0;
@@ -173,8 +159,6 @@ const std::vector<DifficultyMetricInfo>& difficulty_metrics() {
       {"greedy_progress", "1", "lower"},
       {"greedy_reach_share", "1", "lower"},
       {"greedy_min_share", "1", "lower"},
-      {"escape_share", "1", "lower"},
-      {"escape_blocked_fraction", "1", "higher"},
   };
   return kMetrics;
 }
@@ -200,8 +184,6 @@ nlohmann::json difficulty_json(const SceneDifficulty& d) {
       {"greedy_progress", num(d.greedy_progress)},
       {"greedy_reach_share", num(d.greedy_reach_share)},
       {"greedy_min_share", num(d.greedy_min_share)},
-      {"escape_share", num(d.escape_share)},
-      {"escape_blocked_fraction", num(d.escape_blocked_fraction)},
       {"path_samples", d.path_samples},
   };
 }
@@ -234,11 +216,6 @@ nlohmann::json difficulty_config_json(const DifficultyConfig& c) {
         {"step_budget", c.walk.step_budget},
         {"starts", c.walk_starts},
         {"spread_m", c.walk_spread}}},
-      {"escape",
-       {{"headings", c.escape.headings},
-        {"curvatures", c.escape.curvatures},
-        {"max_curvature_per_m", c.escape.max_curvature},
-        {"length_m", c.escape.length}}},
   };
 }
 

@@ -12,7 +12,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "metrics/difficulty/escape_arcs.hpp"
 #include "metrics/difficulty/greedy_walk.hpp"
 #include "metrics/difficulty/ray_fans.hpp"
 #include "scenes/ground_truth.hpp"
@@ -34,13 +33,8 @@ struct DifficultyConfig {
   GreedyWalkSpec walk;
   int walk_starts = 9;            ///< walks from start + offsets across the path, evenly in [-spread, spread]
   double walk_spread = 1.0;       ///< [m] (inside the start's clearing)
-  /// The escapes (escape_arcs.hpp) from every path sample: their field of
-  /// view (tan_half_h, margin) and radius are taken from `view` and
-  /// physical_radius.
-  EscapeArcSpec escape;
   void validate() const;          ///< std::invalid_argument naming field and value
   GreedyWalkSpec walk_spec() const;  ///< `walk` with view and physical_radius filled in
-  EscapeArcSpec escape_spec() const;  ///< `escape` with view and physical_radius filled in
 };
 
 /// The metrics of one scene. "Path" means the shortest collision-free path
@@ -67,8 +61,6 @@ struct SceneDifficulty {
   double greedy_progress = 0.0;         ///< mean progress share of the greedy walks [1]
   double greedy_reach_share = 0.0;      ///< share of the greedy walks that reach the goal [1]
   double greedy_min_share = 0.0;        ///< mean over the walks of their smallest usable-direction share [1]
-  double escape_share = 0.0;            ///< mean share of clear escape arcs from the path's samples [1]
-  double escape_blocked_fraction = 0.0; ///< share of path samples without a clear escape arc [1]
   int path_samples = 0;                 ///< samples the path metrics averaged over
 };
 

@@ -1,18 +1,15 @@
 // Scene difficulty metrics on analytic scenes: empty, one tree on the path,
 // a corridor between two walls, a wall of trees with one gap of known width,
-// the detour around a big trunk; determinism on a generated forest; the
-// escape arcs against brute force.
+// the detour around a big trunk; determinism on a generated forest.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 
-#include "metrics/difficulty/escape_arcs.hpp"
 #include "metrics/difficulty/flight_slice.hpp"
 #include "metrics/difficulty/ray_fans.hpp"
 #include "metrics/difficulty/scene_difficulty.hpp"
 #include "scenes/forest_generator.hpp"
-#include "scenes/random.hpp"
 
 namespace rappids {
 namespace {
@@ -82,8 +79,6 @@ TEST(SceneDifficulty, EmptySceneHasNothingInTheWay) {
   EXPECT_EQ(d.view_free_share, 1.0);
   EXPECT_EQ(d.view_blocked_fraction, 0.0);
   EXPECT_EQ(d.view_best_depth, cfg.view.range);
-  EXPECT_EQ(d.escape_share, 1.0);
-  EXPECT_EQ(d.escape_blocked_fraction, 0.0);
   EXPECT_EQ(d.path_samples, 61);  // every 0.5 m over 30 m
 }
 
@@ -298,96 +293,6 @@ TEST(GreedyWalk, EmptySceneMetricsAreOne) {
   EXPECT_EQ(d.greedy_progress, 1.0);
   EXPECT_EQ(d.greedy_reach_share, 1.0);
   EXPECT_EQ(d.greedy_min_share, 1.0);
-}
-
-TEST(EscapeArcs, ArcPointsAreOnTheCircle) {
-  const Eigen::Vector3d p(1, 2, 1.5), h(0, 1, 0);  // heading +y: left is -x
-  const double k = 0.5;
-  const Eigen::Vector3d half = arc_point(p, h, k, std::numbers::pi / k);
-  EXPECT_NEAR((half - Eigen::Vector3d(1 - 2 / k, 2, 1.5)).norm(), 0.0, 1e-12);
-  const Eigen::Vector3d centre = p + Eigen::Vector3d(-1 / k, 0, 0);
-  for (double s = 0; s < 6; s += 0.37) EXPECT_NEAR((arc_point(p, h, k, s) - centre).norm(), 1 / k, 1e-12);
-  // Turning right (k < 0): toward +x.
-  EXPECT_NEAR((arc_point(p, h, -k, 1.0) - (p + Eigen::Vector3d(2 * (1 - std::cos(0.5)), 2 * std::sin(0.5), 0))).norm(),
-              0.0, 1e-12);
-  // The straight and near-straight forms meet: no jump at tiny curvature.
-  EXPECT_NEAR((arc_point(p, h, 1e-12, 3.0) - (p + 3.0 * h)).norm(), 0.0, 1e-9);
-  EXPECT_NEAR((arc_point(p, h, 1e-7, 3.0) - arc_point(p, h, 0.0, 3.0)).norm(), 0.0, 1e-6);
-}
-
-TEST(EscapeArcs, ClearIffTheBruteForceSweepKeepsTheRadius) {
-  // Random trunks and arcs: the sphere-traced answer against the distance
-  // from every millimetre of the arc to the trunk's axis (vertical trunk:
-  // clearance = horizontal distance - trunk radius).
-  Rng rng(derive_seed({15, 3}));
-  int clear = 0, checked = 0;
-  for (int c = 0; c < 400; ++c) {
-    const double tx = rng.uniform(0.5, 5), ty = rng.uniform(-3, 3), tr = rng.uniform(0.1, 0.5);
-    SceneGeometry g;
-    g.cones.push_back(trunk(tx, ty, tr));
-    const GroundTruth truth{g};
-    const double psi = rng.uniform(-0.6, 0.6), k = rng.uniform(-0.6, 0.6), L = 4.0, r = 0.3;
-    const Eigen::Vector3d p(0, 0, 1), h(std::cos(psi), std::sin(psi), 0);
-    double lowest = 1e9;
-    for (double s = 0; s <= L + 1e-12; s += 1e-3) {
-      const Eigen::Vector3d q = arc_point(p, h, k, s);
-      lowest = std::min(lowest, std::hypot(q.x() - tx, q.y() - ty) - tr);
-    }
-    if (std::abs(lowest - r) < 3e-3) continue;  // within the tracing tolerance: either answer is right
-    ++checked;
-    const bool expected = lowest > r;
-    EXPECT_EQ(arc_clear(truth, p, h, k, L, r), expected) << "case " << c << ", lowest " << lowest;
-    clear += expected;
-  }
-  EXPECT_GT(checked, 350);
-  EXPECT_GT(clear, 50);
-  EXPECT_LT(clear, checked - 50);
-}
-
-/// The spec's escapes from the origin (at z = 1, toward +x) whose points all satisfy `free_at` (every 1 mm).
-template <class F>
-int brute_force_clear(const EscapeArcSpec& e, F&& free_at) {
-  int n = 0;
-  const double half = std::atan((1 - 2 * e.margin) * e.tan_half_h);
-  for (int i = 0; i < e.headings; ++i)
-    for (int j = 0; j < e.curvatures; ++j) {
-      const double psi = half * (2.0 * i / (e.headings - 1) - 1);
-      const double k = e.max_curvature * (2.0 * j / (e.curvatures - 1) - 1);
-      bool ok = true;
-      for (double s = 0; s <= e.length && ok; s += 1e-3)
-        ok = free_at(arc_point({0, 0, 1}, {std::cos(psi), std::sin(psi), 0}, k, s));
-      n += ok ? 1 : 0;
-    }
-  return n;
-}
-
-TEST(EscapeArcs, AWallAheadAndACorridorAgainstTheBruteForce) {
-  const EscapeArcSpec e;  // 7 headings x 5 curvatures, 4 m, radius 0.3
-  SceneGeometry wall;
-  wall.cones.push_back(tube_along_y(7.5, 5.0));  // its face at x = 2.5: clear iff x < 2.2 all along
-  const GroundTruth wt{wall};
-  const int wall_clear = brute_force_clear(e, [](const Eigen::Vector3d& q) { return q.x() < 2.5 - 0.3; });
-  EXPECT_GT(wall_clear, 0);   // the widest, most curved arcs turn away in time
-  EXPECT_LT(wall_clear, 35);  // the straight ones do not
-  EXPECT_DOUBLE_EQ(escape_share(wt, {0, 0, 1}, Eigen::Vector3d::UnitX(), e), wall_clear / 35.0);
-  EXPECT_EQ(escape_share(wt, {0, 0, 1}, -Eigen::Vector3d::UnitX(), e), 1.0);
-
-  // A corridor 2 m wide (the walls' surfaces at y = +-1).
-  SceneGeometry corridor;
-  corridor.cones.push_back(tube_along_x(1.0 + 5.0, 5.0));
-  corridor.cones.push_back(tube_along_x(-1.0 - 5.0, 5.0));
-  const GroundTruth ct{corridor};
-  const int corridor_clear = brute_force_clear(e, [](const Eigen::Vector3d& q) { return std::abs(q.y()) < 1.0 - 0.3; });
-  EXPECT_GE(corridor_clear, 1);  // straight ahead
-  EXPECT_LT(corridor_clear, 35);
-  EXPECT_DOUBLE_EQ(escape_share(ct, {0, 0, 1}, Eigen::Vector3d::UnitX(), e), corridor_clear / 35.0);
-
-  EscapeArcSpec bad;
-  bad.curvatures = 4;
-  EXPECT_THROW(escape_share(ct, {0, 0, 1}, Eigen::Vector3d::UnitX(), bad), std::invalid_argument);
-  bad = EscapeArcSpec{};
-  bad.length = 0;
-  EXPECT_THROW(bad.validate(), std::invalid_argument);
 }
 
 }  // namespace

@@ -12,6 +12,8 @@ import subprocess
 import tempfile
 import unittest
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 SCRIPT = os.path.join(HERE, "difficulty_report.py")
 
@@ -152,6 +154,65 @@ class DifficultyReportTest(unittest.TestCase):
         import re
         cpp = re.findall(r'\{"(\w+)", "(\w+)", "(\w+)"\}', block)
         self.assertEqual(tuple(cpp), dr.METRICS)
+
+
+def write_run(d, scenes, episodes=4):
+    """A run directory: `paper` flown `episodes` times per scene, successes
+    as given; scenes.jsonl with every metric of dr.METRICS."""
+    os.makedirs(d, exist_ok=True)
+    with open(os.path.join(d, "episodes.jsonl"), "w") as f, open(os.path.join(d, "scenes.jsonl"), "w") as g:
+        for (s, seed), (succ, metrics) in scenes.items():
+            for e in range(episodes):
+                f.write(json.dumps({"key": "%s/s%d/e%d/paper" % (s, seed, e), "variant": "paper", "scene_set": s,
+                                    "scene_seed": seed, "episode": e,
+                                    "end": "reached" if e < succ else "timeout"}) + "\n")
+            g.write(json.dumps({"schema": dr.SCHEMA, "scene_set": s, "scene_seed": seed, "density": 0.1,
+                                "metrics": metrics}) + "\n")
+
+
+class CombinationsTest(unittest.TestCase):
+    def test_held_out_scenes_perfect_metric_pairs_and_leave_one_out(self):
+        import random
+        rng = random.Random(3)
+        spec = importlib.util.spec_from_file_location("difficulty_combinations",
+                                                      os.path.join(HERE, "difficulty_combinations.py"))
+        dc = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(dc)
+
+        def scenes(seeds):
+            out = {}
+            for seed in seeds:
+                succ = seed % 5  # 0..4 of 4 episodes
+                m = {name: rng.uniform(0, 1) for name, _, _ in dr.METRICS}
+                m["view_best_depth"] = succ + 0.1 * rng.uniform(0, 1) if seed % 7 else float(succ)  # orders success
+                out[("rho0.1", seed)] = (min(succ, 4), m)
+            return out
+        with tempfile.TemporaryDirectory() as tmp:
+            a, b = os.path.join(tmp, "a"), os.path.join(tmp, "b")
+            write_run(a, scenes(range(1, 31)))
+            write_run(b, scenes(range(21, 61)))  # shares seeds 21..30 with a
+            text = dc.report(a, os.path.join(a, "scenes.jsonl"), b, os.path.join(b, "scenes.jsonl"))
+            keys, X, y = dc.load(a, os.path.join(a, "scenes.jsonl"), "paper")
+            hkeys, HX, hy = dc.load(b, os.path.join(b, "scenes.jsonl"), "paper", exclude=set(keys))
+        self.assertIn("Chosen on 30 scenes", text)
+        self.assertIn("held out: 30 scenes", text)  # 40 minus the 10 shared
+        self.assertEqual(len(set(keys) & set(hkeys)), 0)
+        # view_best_depth orders success (ties within a success level only): rho as brute force
+        self.assertAlmostEqual(dc.rho(X["view_best_depth"], y), brute_spearman(list(X["view_best_depth"]), list(y)))
+        row = [l for l in text.splitlines() if l.startswith("| view_best_depth |")][0]
+        self.assertAlmostEqual(float(row.split("|")[2]), brute_spearman(list(X["view_best_depth"]), list(y)), places=3)
+        self.assertAlmostEqual(float(row.split("|")[3]), brute_spearman(list(HX["view_best_depth"]), list(hy)), places=3)
+        # the best pair contains the metric that orders success
+        pairs = text[text.index("Unfitted pairs"):text.index("Ridge")]
+        first = [l for l in pairs.splitlines() if l.startswith("| ") and "+" in l][0]
+        self.assertIn("view_best_depth", first)
+        # leave-one-out: a model never sees the scene it predicts, and still ranks well here
+        loo = dc.leave_one_out(X, y, 1.0)
+        self.assertGreater(dc.rho(loo, y), 0.8)
+        keep = np.arange(len(y)) != 0
+        Xtr = {m: X[m][keep] for m in X}
+        w = dc.ridge(dc.features(Xtr, Xtr), y[keep], 1.0)
+        self.assertAlmostEqual(loo[0], dc.predict(w, dc.features({m: X[m][:1] for m in X}, Xtr))[0])
 
 
 if __name__ == "__main__":

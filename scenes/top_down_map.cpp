@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "scenes/mesh_check.hpp"
 #include "scenes/png_io.hpp"
 
 namespace rappids {
@@ -144,7 +145,43 @@ void draw_footprint(TopDownMap& map, const std::vector<Eigen::Vector2d>& poly, R
     }
 }
 
+/// Pixels whose centre, at the band's middle height, is inside a closed
+/// component of the mesh: the winding number of an upward ray (each
+/// triangle of a closed component whose projection holds the centre and
+/// whose plane is above it counts +1 facing up, -1 facing down, the sign
+/// flipped for an inside-out component) is positive. Those columns are solid
+/// through the band although no triangle of the band reaches them (a tall
+/// pillar's inside).
+void fill_solid_columns(TopDownMap& map, const TriangleMesh& mesh) {
+  const MeshTopology topo = check_mesh(mesh, "top-down map mesh");
+  const double z_mid = 0.5 * (map.band_z_lo + map.band_z_hi);
+  std::vector<int> winding(static_cast<std::size_t>(map.image.width) * map.image.height, 0);
+  for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+    const int orientation = topo.component_orientation[topo.component[k]];
+    if (orientation == 0) continue;  // an open surface bounds no solid
+    const auto& t = mesh.triangles[k];
+    const Eigen::Vector3d &a = mesh.vertices[t[0]], &b = mesh.vertices[t[1]], &c = mesh.vertices[t[2]];
+    const Eigen::Vector2d ab = (b - a).head<2>(), ac = (c - a).head<2>();
+    const double area2 = ab.x() * ac.y() - ab.y() * ac.x();
+    if (area2 == 0.0) continue;  // vertical: the ray runs along it
+    const int sign = (area2 > 0.0 ? 1 : -1) * orientation;
+    const Eigen::Vector2d lo = a.head<2>().cwiseMin(b.head<2>()).cwiseMin(c.head<2>());
+    const Eigen::Vector2d hi = a.head<2>().cwiseMax(b.head<2>()).cwiseMax(c.head<2>());
+    for_pixels_in(map, lo, hi, [&](int col, int row) {
+      const Eigen::Vector2d q = map.pixel_centre(col, row) - a.head<2>();
+      const double u = (q.x() * ac.y() - q.y() * ac.x()) / area2, v = (ab.x() * q.y() - ab.y() * q.x()) / area2;
+      if (u < 0.0 || v < 0.0 || u + v > 1.0) return;
+      if (a.z() + u * (b.z() - a.z()) + v * (c.z() - a.z()) <= z_mid) return;
+      winding[static_cast<std::size_t>(row) * map.image.width + col] += sign;
+    });
+  }
+  for (int row = 0; row < map.image.height; ++row)
+    for (int col = 0; col < map.image.width; ++col)
+      if (winding[static_cast<std::size_t>(row) * map.image.width + col] > 0) map.image.set(col, row, MapColours::kMesh);
+}
+
 void draw_mesh(TopDownMap& map, const TriangleMesh& mesh) {
+  if (mesh.empty()) return;
   constexpr double kAll = std::numeric_limits<double>::infinity();
   for (const bool in_band : {false, true}) {
     for (const auto& t : mesh.triangles) {
@@ -153,6 +190,7 @@ void draw_mesh(TopDownMap& map, const TriangleMesh& mesh) {
       else draw_footprint(map, slab_footprint(a, b, c, -kAll, kAll), MapColours::kMeshOther);
     }
   }
+  fill_solid_columns(map, mesh);
 }
 
 }  // namespace

@@ -7,14 +7,16 @@
 // mesh_scene.hpp, is a Forest without trees), so every scene set draws the
 // same way.
 //
-// Mesh triangles: a pixel is kMesh when the triangle's part inside the
-// flight band (TopDownMap::band_z_lo .. band_z_hi: the start's and goal's
-// heights widened by TopDownMapOptions::band_margin) projects onto the
-// pixel's square (touching counts: every cell a triangle reaches, so a
-// one-sided vertical wall shows as a line of cells), else kMeshOther when
-// the triangle's projection reaches it at any height (an arch's lintel
-// above the band, terrain below it). Exact for the vertices given (no
-// sampling).
+// Mesh triangles: a pixel is kMesh where the mesh is at flight heights
+// (TopDownMap::band_z_lo .. band_z_hi: the start's and goal's heights
+// widened by TopDownMapOptions::band_margin): a triangle's part inside the
+// band projects onto the pixel's square (touching counts: every cell a
+// triangle reaches, so a one-sided vertical wall shows as a line of cells),
+// or the pixel's centre at the band's middle height is inside a closed
+// component (a tall pillar's inside, which no triangle of the band
+// reaches); else kMeshOther where a triangle's projection reaches the
+// pixel at any height (an arch's lintel above the band, terrain below it).
+// Exact for the vertices given (no sampling).
 //
 // Footprints are drawn as the union of each frustum's cross-section discs
 // projected on xy without foreshortening: exact for vertical trunks, larger

@@ -268,7 +268,7 @@ def box_mesh(boxes):
         vs += [[x, y, z] for z in (z0, z1) for y in (y0, y1) for x in (x0, x1)]
         for q in ((0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)):
             ts += [[b + q[0], b + q[1], b + q[2]], [b + q[0], b + q[2], b + q[3]]]
-    return {"vertices": vs, "triangles": ts}
+    return {"vertices": vs, "triangles": ts, "solid": [1] * len(ts)}  # closed, outward
 
 
 def polygon_area(poly):
@@ -336,6 +336,26 @@ class SceneDrawingTest(unittest.TestCase):
         # Every near polygon belongs to the first box (the lintel is above the band).
         for poly in near:
             self.assertTrue(all(2 - 1e-9 <= x <= 3 + 1e-9 and 3 - 1e-9 <= y <= 5 + 1e-9 for x, y in poly))
+
+
+    def test_solid_mask_is_the_inside_of_the_boxes(self):
+        boxes = [(2.03, 3.01, 0, 3.02, 5.04, 4), (6.01, -2.02, 2.6, 7.03, 2.04, 3.2), (10.02, 0.01, -1, 10.61, 0.52, 0.7)]
+        mesh = box_mesh(boxes)
+        for z in (0.5, 1.5, 2.9):
+            xs, ys, mask = scene_drawing.solid_mask(mesh, (0, -5), (20, 6), z, res=0.1)
+            X, Y = np.meshgrid(xs, ys)
+            expected = np.zeros_like(mask)
+            for x0, y0, z0, x1, y1, z1 in boxes:
+                expected |= (X > x0) & (X < x1) & (Y > y0) & (Y < y1) & (z0 < z < z1)
+            np.testing.assert_array_equal(mask, expected, err_msg="z = %g" % z)
+            self.assertTrue(expected.any())
+        # An open surface (solid 0) bounds nothing; an inside-out box (-1) counts as a solid too.
+        mesh["solid"] = [0] * len(mesh["triangles"])
+        self.assertFalse(scene_drawing.solid_mask(mesh, (0, -5), (20, 6), 1.5)[2].any())
+        flipped = box_mesh(boxes[:1])
+        flipped["triangles"] = [[t[0], t[2], t[1]] for t in flipped["triangles"]]
+        flipped["solid"] = [-1] * len(flipped["triangles"])
+        self.assertTrue(scene_drawing.solid_mask(flipped, (0, -5), (20, 6), 1.5)[2].any())
 
 
 class PlotFlightTest(unittest.TestCase):

@@ -3,6 +3,7 @@
 #include "bench/harness/config_json.hpp"
 #include "bench/harness/provenance.hpp"
 #include "scenes/forest_spec_json.hpp"
+#include "scenes/mesh_check.hpp"
 #include "scenes/top_down_map.hpp"
 
 namespace rappids {
@@ -28,7 +29,12 @@ nlohmann::json forest_json(const Forest& f) {
       vertices.push_back({r.x(), r.y(), r.z()});
     }
     for (const auto& t : f.geometry.mesh.triangles) triangles.push_back({t[0], t[1], t[2]});
-    j["mesh"] = {{"vertices", std::move(vertices)}, {"triangles", std::move(triangles)}};
+    // Per triangle, its component's orientation (check_mesh): +1 / -1 a closed
+    // solid (outward / inside out), 0 an open surface; plots fill solids by it.
+    const MeshTopology topo = check_mesh(f.geometry.mesh, "scene mesh");
+    nlohmann::json solid = nlohmann::json::array();
+    for (const std::uint32_t c : topo.component) solid.push_back(topo.component_orientation[c]);
+    j["mesh"] = {{"vertices", std::move(vertices)}, {"triangles", std::move(triangles)}, {"solid", std::move(solid)}};
   }
   return j;
 }

@@ -51,8 +51,9 @@ EpisodeScene episode_scene_of(const SuiteSceneSet& set, std::uint64_t seed);
 /// spheres as [x, y, z, r] (column names under *_columns), area_min/max
 /// [x, y], start and goal [x, y, z] [m]; for a scene with triangles also
 /// mesh {vertices [[x, y, z]] (rounded to float, as rendered), triangles
-/// [[i, j, k]] (0-based)} (not written for a forest, whose files keep
-/// their bytes). The whole mesh: a user's large mesh makes a large file.
+/// [[i, j, k]] (0-based), solid [per triangle: +1 / -1 its component is a
+/// closed solid, outward / inside out; 0 an open surface]} (not written for
+/// a forest, whose files keep their bytes). The whole mesh: a user's large mesh makes a large file.
 nlohmann::json forest_json(const Forest& forest);
 
 /// The episode file's object (layout above); `episode` is the record's JSON.

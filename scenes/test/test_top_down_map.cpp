@@ -1,7 +1,9 @@
 // The top-down map of mesh scenes: pixels are mesh-coloured exactly where a
-// triangle reaches the pixel's square (at flight heights: kMesh; only above
-// or below them: kMeshOther), against a brute-force 3-D triangle/box
-// separating-axis test over every triangle and every pixel.
+// triangle reaches the pixel's square at flight heights or the pixel's
+// centre there is inside a solid (kMesh), or a triangle reaches it only
+// above or below them (kMeshOther): against a brute-force 3-D triangle/box
+// separating-axis test over every triangle and every pixel, and
+// GroundTruth's inside test (clearance 0) for the solids.
 #include <array>
 #include <cmath>
 #include <string>
@@ -10,6 +12,7 @@
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include "scenes/ground_truth.hpp"
 #include "scenes/mesh_scene.hpp"
 #include "scenes/random.hpp"
 #include "scenes/top_down_map.hpp"
@@ -45,6 +48,10 @@ constexpr double kAllZ = 1e9;  // "any height" for the brute force [m]
 /// the start and goal markers (drawn last) are skipped. Returns the number
 /// of kMesh and kMeshOther pixels seen.
 std::pair<int, int> expect_mesh_pixels_match_brute_force(const TopDownMap& map, const TriangleMesh& mesh) {
+  SceneGeometry g;
+  g.mesh = mesh;
+  const GroundTruth truth(g);  // its own inside test (pseudo-normals), at float vertices
+  const double z_mid = 0.5 * (map.band_z_lo + map.band_z_hi);
   int dark = 0, light = 0, mismatches = 0;
   for (int row = 0; row < map.image.height; ++row) {
     for (int col = 0; col < map.image.width; ++col) {
@@ -58,6 +65,8 @@ std::pair<int, int> expect_mesh_pixels_match_brute_force(const TopDownMap& map, 
         anywhere = anywhere || triangle_meets_box_3d(a, b, c, {lo.x(), lo.y(), -kAllZ}, {hi.x(), hi.y(), kAllZ});
         if (in_band) break;
       }
+      const Eigen::Vector2d centre = map.pixel_centre(col, row);
+      in_band = in_band || truth.clearance_to_trees({centre.x(), centre.y(), z_mid}) == 0.0;
       const bool ok = in_band ? got == MapColours::kMesh
                               : (anywhere ? got == MapColours::kMeshOther
                                           : got != MapColours::kMesh && got != MapColours::kMeshOther);
@@ -154,6 +163,9 @@ TEST(TopDownMapMesh, WallsLintelsAndTerrainAgainstTheBruteForce) {
   const auto [dark, light] = expect_mesh_pixels_match_brute_force(map, mesh);
   EXPECT_GT(dark, 100);
   EXPECT_GT(light, 100);  // the lintel and the crate
+  // The 4 m wall is dark across its whole footprint (its inside is solid through the band).
+  const Eigen::Vector2d px = map.to_pixel({3.2, 0.0});
+  EXPECT_EQ(map.image.at(static_cast<int>(px.x()), static_cast<int>(px.y())), MapColours::kMesh);
 }
 
 TEST(TopDownMapMesh, TheShippedYardAgainstTheBruteForce) {
@@ -171,6 +183,11 @@ TEST(TopDownMapMesh, TheShippedYardAgainstTheBruteForce) {
   const auto [dark, light] = expect_mesh_pixels_match_brute_force(map, f.geometry.mesh);
   EXPECT_GT(dark, 200);
   EXPECT_GT(light, 0);  // the arch's lintel (z 2.6 .. 3.2) is above the band where no post is under it
+  // A 4 m pillar (7.0 .. 7.4, -0.8 .. -0.4) is solid at flight height all through, not only at its walls.
+  const Eigen::Vector2d px = map.to_pixel({7.2, -0.6});
+  EXPECT_EQ(map.image.at(static_cast<int>(px.x()), static_cast<int>(px.y())), MapColours::kMesh);
+  const Eigen::Vector2d lintel = map.to_pixel({20.2, 0.0});
+  EXPECT_EQ(map.image.at(static_cast<int>(lintel.x()), static_cast<int>(lintel.y())), MapColours::kMeshOther);
 }
 
 TEST(TopDownMapMesh, BadBandMarginIsRefused) {

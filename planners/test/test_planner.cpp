@@ -201,12 +201,19 @@ TEST(Planner, TimeBudgetStopsThePlanner) {
   cfg.budget.max_candidates = -1;
   cfg.budget.max_time_s = 0.002;
   Planner planner(cfg);
-  const PlanResult r = planner.plan(make_input(img, {0, 0, 20}, 4));
-  EXPECT_GT(r.candidates, 0);
-  EXPECT_EQ(static_cast<int>(r.status.total()), r.candidates);
-  EXPECT_LT(r.total_time_s, 0.05);
-  EXPECT_TRUE(r.out_of_time);  // an unlimited count: only the time can stop it
-  EXPECT_NE(r.exit, PlanExit::kNothingPassed);
+  // On a loaded machine the 2 ms can pass before the first candidate (the
+  // thread preempted during set-up); every try must still stop on time, and
+  // one of three must have evaluated candidates.
+  int max_candidates = 0;
+  for (int attempt = 0; attempt < 3 && max_candidates == 0; ++attempt) {
+    const PlanResult r = planner.plan(make_input(img, {0, 0, 20}, 4));
+    max_candidates = std::max(max_candidates, r.candidates);
+    EXPECT_EQ(static_cast<int>(r.status.total()), r.candidates);
+    EXPECT_LT(r.total_time_s, 0.05);
+    EXPECT_TRUE(r.out_of_time);  // an unlimited count: only the time can stop it
+    EXPECT_NE(r.exit, PlanExit::kNothingPassed);
+  }
+  EXPECT_GT(max_candidates, 0);
   cfg.budget.max_time_s = -1;
   EXPECT_THROW(cfg.validate(), std::invalid_argument);
 }

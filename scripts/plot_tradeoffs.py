@@ -90,6 +90,9 @@ def plot_curves(data, axis, xlabel, path, provenance):
                             lw=2 if p == "paper" else 1, label=p)
             if axis == "budget":
                 ax.set_xscale("log")
+                xs_all = sorted({c[2] for c in data})
+                ax.set_xticks(xs_all, ["%g" % v for v in xs_all])
+                ax.minorticks_off()
             ax.set_title("%s rate, %.2g trees/m$^2$" % (metric.replace("_", "-"), rho), fontsize=9)
             ax.grid(alpha=0.3)
             ax.set_ylim(-2, 102)
@@ -171,7 +174,7 @@ def main():
     md = ["# Trade-off tables", "", "Written by scripts/plot_tradeoffs.py from the runs named below."]
     for run_dir, axis, name, xlabel, xname, unit in (
             (speed_dir, "v_max", "speed", "maximum speed v_max [m/s]", "v_max", "m/s"),
-            (budget_dir, "budget", "budget", "modelled planner budget per frame on xavier [ms]", "budget", "ms")):
+            (budget_dir, "budget", "budget", "budget per frame on xavier [ms]", "budget", "ms")):
         if run_dir == "-":
             continue
         run, summary = load(run_dir)
@@ -180,7 +183,7 @@ def main():
             sys.exit("plot_tradeoffs: %s has no groups in summary.json" % run_dir)
         prov = provenance_line(run, summary)
         plot_curves(data, axis, xlabel, os.path.join(out, name + ".png"), prov)
-        plot_heatmap(data, xlabel.split(" [")[0].replace("modelled planner ", ""), os.path.join(out, name + "_heatmap.png"),
+        plot_heatmap(data, xlabel.split(" [")[0], os.path.join(out, name + "_heatmap.png"),
                      prov)
         md += ["", "## " + name, "", prov] + table(data, xname, unit)
     with open(os.path.join(out, "tradeoffs.md"), "w") as f:

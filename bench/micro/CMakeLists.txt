@@ -39,9 +39,13 @@ rappids_micro_variant("_planted3" 3)
 # Valgrind). A change that moves a kernel's instruction count by more than
 # 1 % refreshes the counts in the same commit (scripts/kernel_counts.py run
 # --out results/baselines/counts.json), as a change of records does.
+# nightly_ab runs alone (RUN_SERIAL): its same-build case checks that a
+# steady busy process cancels out of the interleaved A/B, but the other
+# tests of `ctest -j2` start and stop beside it and are no steady load (a
+# same-build render once came out 1.65x slower, p = 0.012, under ctest -j2).
 add_test(NAME nightly_ab COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_nightly_ab.py)
 set_tests_properties(nightly_ab PROPERTIES ENVIRONMENT "RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}" TIMEOUT 600
-                     LABELS integration)
+                     LABELS integration RUN_SERIAL TRUE)
 if(EXISTS ${PROJECT_SOURCE_DIR}/results/baselines/counts.json)
   add_test(NAME kernel_counts
            COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/kernel_counts.py check

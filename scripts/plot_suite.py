@@ -104,9 +104,11 @@ def plot_rates(d, out, run, summary):
 def plot_latency(d, out, run, summary):
     variants = sorted({g["variant"] for g in summary["groups"]})
     per_frame = {v: [] for v in variants}
-    for row in rappids_records.frame_rows(d):
-        if row["planned"] == "1" and row["latency_cpu_s"] != "":
-            per_frame.setdefault(row["variant"], []).append(1e3 * float(row["latency_cpu_s"]))
+    frames = rappids_records.frame_columns(d, ("variant", "planned", "latency_cpu_s"))
+    for variant, planned, latency in zip(frames.get("variant", ()), frames.get("planned", ()),
+                                         frames.get("latency_cpu_s", ())):
+        if planned == "1" and latency != "":
+            per_frame.setdefault(variant, []).append(1e3 * float(latency))
     fig, ax = plt.subplots(figsize=(max(6, 0.6 * len(variants) + 2), 4))
     if any(per_frame.values()):
         ax.boxplot([per_frame[v] or [np.nan] for v in variants], labels=variants, whis=(1, 99), showfliers=False)

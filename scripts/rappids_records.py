@@ -127,16 +127,32 @@ def read_summary(run_dir):
     return doc
 
 
-def frame_rows(run_dir):
-    """The rows of DIR/frames.csv.gz as dicts of strings (the columns of
-    metrics/records.hpp's frames CSV; NaN is ""), in file order; [] if the
-    run has no frames file."""
+def frame_columns(run_dir, names):
+    """Only the named columns of DIR/frames.csv.gz, streamed: {name: [str]}
+    (NaN is "", rows in file order), without holding the other columns or a
+    dict per row (a main-job run has about 800 k frames). {} if the run has
+    no frames file; RecordError naming the file when it cannot be read or a
+    column is missing."""
     path = os.path.join(run_dir, "frames.csv.gz")
     if not os.path.isfile(path):
-        return []
+        return {}
     try:
         with _open_text(path) as f:
-            return list(csv.DictReader(f))
+            reader = csv.reader(f)
+            header = next(reader, None)
+            if header is None:
+                raise RecordError(f"{path}: empty (no header line)")
+            missing = [n for n in names if n not in header]
+            if missing:
+                raise RecordError(f"{path}: no column {', '.join(missing)}")
+            index = [header.index(n) for n in names]
+            columns = [[] for _ in names]
+            for lineno, row in enumerate(reader, start=2):
+                if len(row) != len(header):
+                    raise RecordError(f"{path}:{lineno}: {len(row)} fields, the header has {len(header)}")
+                for col, i in zip(columns, index):
+                    col.append(row[i])
+            return dict(zip(names, columns))
     except (OSError, EOFError, UnicodeDecodeError, csv.Error) as e:
         raise RecordError(f"{path}: cannot read: {e}")
 

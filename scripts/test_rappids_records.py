@@ -85,7 +85,7 @@ class RecordsTest(unittest.TestCase):
         with self.assertRaises(rr.RecordError) as c:
             rr.read_json_lines(os.path.join(self.d, "scenes.jsonl"))
         self.assertEqual(str(c.exception), os.path.join(self.d, "scenes.jsonl") + ": no such file")
-        self.assertEqual(rr.frame_rows(self.d), [])
+        self.assertEqual(rr.frame_columns(self.d, ("variant",)), {})
 
     def test_a_truncated_gzip_file_is_an_error(self):
         path = os.path.join(self.d, "episodes.jsonl.gz")
@@ -120,15 +120,21 @@ class RecordsTest(unittest.TestCase):
         write_lines(episode, [json.dumps({"episode": RECORDS[0]})])
         self.assertEqual(rr.read_json(episode)["episode"], RECORDS[0])
 
-    def test_frame_rows(self):
+    def test_frame_columns(self):
         text = 'variant,scene_set,seed,latency_cpu_s,planned\npaper,"a,b",1,0.5,1\nrappids,a,2,,0\n'
-        with gzip.open(os.path.join(self.d, "frames.csv.gz"), "wt", newline="") as f:
+        path = os.path.join(self.d, "frames.csv.gz")
+        with gzip.open(path, "wt", newline="") as f:
             f.write(text)
-        rows = rr.frame_rows(self.d)
-        self.assertEqual(rows, [
-            {"variant": "paper", "scene_set": "a,b", "seed": "1", "latency_cpu_s": "0.5", "planned": "1"},
-            {"variant": "rappids", "scene_set": "a", "seed": "2", "latency_cpu_s": "", "planned": "0"},
-        ])
+        self.assertEqual(rr.frame_columns(self.d, ("planned", "scene_set", "latency_cpu_s")), {
+            "planned": ["1", "0"], "scene_set": ["a,b", "a"], "latency_cpu_s": ["0.5", ""]})
+        with self.assertRaises(rr.RecordError) as c:
+            rr.frame_columns(self.d, ("variant", "k_V"))
+        self.assertEqual(str(c.exception), f"{path}: no column k_V")
+        with gzip.open(path, "wt", newline="") as f:
+            f.write(text + "paper,a\n")
+        with self.assertRaises(rr.RecordError) as c:
+            rr.frame_columns(self.d, ("variant",))
+        self.assertEqual(str(c.exception), f"{path}:4: 2 fields, the header has 5")
 
     def test_deterministic_view_strips_only_the_timings(self):
         v = rr.deterministic_view(RECORDS[0])

@@ -2,6 +2,7 @@
 // back) and the top-down map (colours where the shapes are).
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <filesystem>
@@ -172,7 +173,7 @@ TEST(ObjExport, EveryExportedVertexIsOnOrOutsideTheAnalyticSurface) {
   write_obj(f, path, opt);
   std::ifstream in(path);
   std::string line, object;
-  std::size_t index_in_object = 0, checked = 0, ground_vertices = 0;
+  std::size_t index_in_object = 0, checked = 0, ground_vertices = 0, trees_checked = 0;
   const std::size_t per_cone = 2 * static_cast<std::size_t>(opt.cone_sides) + 2;
   const double tol = 2e-6;
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
@@ -180,6 +181,7 @@ TEST(ObjExport, EveryExportedVertexIsOnOrOutsideTheAnalyticSurface) {
     if (line.rfind("o ", 0) == 0) {
       object = line.substr(2);
       index_in_object = 0;
+      if (object.rfind("tree_", 0) == 0) ++trees_checked;
       continue;
     }
     if (line.rfind("v ", 0) != 0) continue;
@@ -189,7 +191,13 @@ TEST(ObjExport, EveryExportedVertexIsOnOrOutsideTheAnalyticSurface) {
     const std::size_t k = index_in_object++;
     ++checked;
     if (object.rfind("tree_", 0) == 0) {
-      const TreeInfo& t = f.trees[std::stoul(object.substr(5))];
+      // "tree_<TreeInfo::index>": the generator's index, not the position
+      // in f.trees (trees too near the start or goal are left out).
+      const std::uint32_t index = static_cast<std::uint32_t>(std::stoul(object.substr(5)));
+      const auto it = std::find_if(f.trees.begin(), f.trees.end(), [&](const TreeInfo& t) { return t.index == index; });
+      ASSERT_NE(it, f.trees.end()) << object;
+      const TreeInfo& t = *it;
+      ASSERT_LT(k / per_cone, t.cone_count) << object << " vertex " << k;
       const Cone& c = f.geometry.cones[t.first_cone + k / per_cone];
       EXPECT_FALSE(strictly_inside(c, v, tol)) << object << " vertex " << k;
     } else if (object.rfind("bush_", 0) == 0) {
@@ -205,6 +213,7 @@ TEST(ObjExport, EveryExportedVertexIsOnOrOutsideTheAnalyticSurface) {
     }
   }
   EXPECT_GT(checked, 1000u);
+  EXPECT_EQ(trees_checked, f.trees.size());
   // The ground reaches as far as the rendered one (grid plus skirts).
   const Ground& g = f.geometry.ground;
   EXPECT_EQ(ground_vertices, static_cast<std::size_t>(g.nx + 2) * (g.ny + 2));

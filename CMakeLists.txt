@@ -83,18 +83,21 @@ if(RAPPIDS_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# rappids_add_test(<name> SOURCES ... LIBS ... [INTEGRATION <gtest filter>]):
+# rappids_add_test(<name> SOURCES ... LIBS ... [INTEGRATION <gtest filter>] [LIBRARY]):
 # one GoogleTest executable registered with CTest (one CTest entry per test
 # case). Cases matching the INTEGRATION filter (gtest syntax, e.g.
-# "Cli*:SuiteRun*") get the CTest label "integration", all others "unit":
-#   ctest -L unit          the fast, self-contained cases
+# "Cli*:SuiteRun*") get the CTest label "integration", all others "unit";
+# LIBRARY marks the tests of the libraries below the harness (scenes,
+# planners, metrics, the simulator), whose unit cases are "library-unit":
+#   ctest -L unit          the fast, self-contained cases (both labels)
+#   ctest -L library       the unit cases of the libraries (CI's sanitizer run)
 #   ctest -L integration   cases that run rappids-bench or whole suites
 #   ctest -L reproducibility   replays of committed records (paper_reproducible)
 function(rappids_add_test name)
   if(NOT RAPPIDS_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(T "" "INTEGRATION" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "LIBRARY" "INTEGRATION" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
@@ -103,13 +106,21 @@ function(rappids_add_test name)
   target_compile_definitions(${name} PRIVATE RAPPIDS_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              RAPPIDS_TEST_BINARY_DIR="${PROJECT_BINARY_DIR}")
   set(environment ENVIRONMENT "RAPPIDS_BINARY_DIR=${PROJECT_BINARY_DIR}")
+  # One label per case (gtest_discover_tests flattens a list of labels):
+  # a library's unit cases are "library-unit", which `ctest -L unit` (a
+  # regular expression) still selects.
+  set(unit_label unit)
+  if(T_LIBRARY)
+    set(unit_label library-unit)
+    set_property(GLOBAL APPEND PROPERTY RAPPIDS_LIBRARY_TEST_EXECUTABLES ${name})
+  endif()
   if(T_INTEGRATION)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${T_INTEGRATION}"
                          PROPERTIES ${environment} LABELS integration)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${T_INTEGRATION}"
-                         PROPERTIES ${environment} LABELS unit)
+                         PROPERTIES ${environment} LABELS ${unit_label})
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${environment} LABELS unit)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${environment} LABELS ${unit_label})
   endif()
   set_property(GLOBAL APPEND PROPERTY RAPPIDS_TEST_EXECUTABLES ${name})
 endfunction()
@@ -118,11 +129,15 @@ endfunction()
 # <dir>/test_*.cpp becomes its own test executable named after the file, so
 # each builds on its own.
 function(rappids_add_tests_in dir)
-  cmake_parse_arguments(T "" "INTEGRATION" "LIBS" ${ARGN})
+  cmake_parse_arguments(T "LIBRARY" "INTEGRATION" "LIBS" ${ARGN})
+  set(library)
+  if(T_LIBRARY)
+    set(library LIBRARY)
+  endif()
   file(GLOB tests CONFIGURE_DEPENDS ${dir}/test_*.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
-    rappids_add_test(${name} SOURCES ${src} LIBS ${T_LIBS} INTEGRATION "${T_INTEGRATION}")
+    rappids_add_test(${name} SOURCES ${src} LIBS ${T_LIBS} INTEGRATION "${T_INTEGRATION}" ${library})
   endforeach()
 endfunction()
 
@@ -170,6 +185,11 @@ if(RAPPIDS_BUILD_TESTS)
   get_property(rappids_test_executables GLOBAL PROPERTY RAPPIDS_TEST_EXECUTABLES)
   add_custom_target(rappids_test_executables)
   add_dependencies(rappids_test_executables ${rappids_test_executables})
+  # Those of the libraries only (LIBRARY): what CI's sanitizer run builds
+  # before `ctest -L library` (scripts/test-sanitize ci).
+  get_property(rappids_library_test_executables GLOBAL PROPERTY RAPPIDS_LIBRARY_TEST_EXECUTABLES)
+  add_custom_target(rappids_library_test_executables)
+  add_dependencies(rappids_library_test_executables ${rappids_library_test_executables})
   # The recorded provenance flags are the ones the sources compile with.
   add_test(NAME build_flags COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/test_build_flags.py
                                     ${PROJECT_BINARY_DIR})

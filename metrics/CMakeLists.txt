@@ -6,5 +6,5 @@ target_link_libraries(rappids_metrics PUBLIC rappids_check rappids_plan_stats Ei
 rappids_export_library(rappids_metrics metrics)
 
 # Tests read the gzip output back with zlib.
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_metrics ZLIB::ZLIB)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_metrics ZLIB::ZLIB LIBRARY)
 add_subdirectory(difficulty)

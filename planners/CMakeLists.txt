@@ -13,7 +13,7 @@ target_link_libraries(rappids_planners PUBLIC rappids_camera_model rappids_plan_
 rappids_export_library(rappids_planners planners)
 
 # Tests may use scenes/ to render forests (the planner library itself may not).
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_planners rappids_planner_testing rappids_scenes)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_planners rappids_planner_testing rappids_scenes LIBRARY)
 
 # planners/testing: the test support every checker study and test shares (the
 # one synthetic-strip generator in the original's convention, the one
@@ -23,4 +23,4 @@ add_library(rappids_planner_testing ${planner_testing_sources})
 target_include_directories(rappids_planner_testing PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rappids_planner_testing PUBLIC rappids_planners rappids_camera_model rappids_check)
 rappids_export_library(rappids_planner_testing planner_testing)
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/testing/test LIBS rappids_planner_testing)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/testing/test LIBS rappids_planner_testing LIBRARY)

@@ -19,4 +19,4 @@ target_link_libraries(rappids_scenes PUBLIC rappids_camera_model Eigen3::Eigen O
                       PRIVATE embree assimp::assimp PNG::PNG ZLIB::ZLIB)
 rappids_export_library(rappids_scenes scenes)
 
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_scenes)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_scenes LIBRARY)

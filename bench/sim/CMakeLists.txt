@@ -6,4 +6,4 @@ target_include_directories(rappids_sim PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE
 target_link_libraries(rappids_sim PUBLIC rappids_check Eigen3::Eigen)
 rappids_export_library(rappids_sim sim)
 
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_sim)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_sim LIBRARY)

@@ -7,4 +7,4 @@ target_include_directories(rappids_difficulty PUBLIC $<BUILD_INTERFACE:${PROJECT
 target_link_libraries(rappids_difficulty PUBLIC rappids_scenes rappids_check Eigen3::Eigen nlohmann_json::nlohmann_json)
 rappids_export_library(rappids_difficulty difficulty)
 
-rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_difficulty)
+rappids_add_tests_in(${CMAKE_CURRENT_SOURCE_DIR}/test LIBS rappids_difficulty LIBRARY)

@@ -12,7 +12,9 @@ target_link_libraries(rappids_harness PUBLIC rappids_scenes rappids_planners rap
                       PRIVATE ZLIB::ZLIB  # replay reads gzipped episode records
                               $<BUILD_INTERFACE:rappids_build_info>)  # provenance.cpp
 # The shipped platform profiles (platform_profile_json.cpp falls back to them).
-target_compile_definitions(rappids_harness PRIVATE RAPPIDS_PLATFORMS_DIR="${PROJECT_SOURCE_DIR}/bench/platforms")
+target_compile_definitions(rappids_harness PRIVATE RAPPIDS_PLATFORMS_DIR="${PROJECT_SOURCE_DIR}/bench/platforms"
+                           # command_line.cpp writes paths inside the source tree relative to it
+                           RAPPIDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 rappids_export_library(rappids_harness harness)
 
 # The checker's Monte-Carlo studies (`rappids-bench check`): the paper's three

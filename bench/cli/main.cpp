@@ -6,12 +6,14 @@
 #include <CLI/CLI.hpp>
 
 #include "bench/cli/commands.hpp"
+#include "bench/harness/command_line.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"rappids-bench: batch benchmark harness for the RAPPIDS planner in procedural forests"};
   app.require_subcommand(1);
-  std::string command_line = "rappids-bench";
-  for (int i = 1; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  // Recorded in every result's provenance: "rappids-bench", then the
+  // arguments, paths inside the source tree relative to it.
+  const std::string command_line = rappids::repository_relative_command_line("rappids-bench", argc, argv);
   rappids::cli::add_scene_command(app, command_line);
   rappids::cli::add_render_command(app, command_line);
   rappids::cli::add_check_command(app, command_line);

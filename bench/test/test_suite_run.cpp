@@ -137,6 +137,10 @@ TEST_F(SuiteRun, KilledRunResumesToTheUninterruptedResult) {
     EXPECT_GT(inv[1].at("wall_s").get<double>(), 0.0);
     EXPECT_EQ(run_json.at("provenance"), inv[0].at("provenance"));
     EXPECT_NE(inv[1].at("provenance").at("command").get<std::string>().find("--resume"), std::string::npos);
+    // The suite's path, given absolute (and with a "."), is recorded relative
+    // to the source tree; the output directory outside it as typed.
+    EXPECT_EQ(inv[1].at("provenance").at("command").get<std::string>(),
+              "rappids-bench run bench/suites/smoke.yaml --resume --no-progress --out " + d.string());
   }
   const auto recs = records(d);
   std::set<std::string> keys;

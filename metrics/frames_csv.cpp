@@ -87,7 +87,10 @@ void append_row(std::string& out, const EpisodeRecord& e, const FrameRecord& f) 
 class GzFile {
  public:
   explicit GzFile(const std::filesystem::path& path) : path_(path) {
-    f_ = gzopen(path.c_str(), "wb6");
+    // Level 1: the main job's 318 MB of frames compress 5x faster than at
+    // zlib's default 6 (3.9 s against 19.9 s, gzip(1) on the same text) for
+    // an 8 % larger file (142 against 132 MB).
+    f_ = gzopen(path.c_str(), "wb1");
     if (!f_) throw std::runtime_error("write_frames_csv_gz: cannot open '" + path.string() + "' for writing");
     gzbuffer(f_, 1 << 17);
   }

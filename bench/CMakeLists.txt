@@ -9,8 +9,7 @@ add_library(rappids_harness ${harness_sources})
 target_include_directories(rappids_harness PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_link_libraries(rappids_harness PUBLIC rappids_scenes rappids_planners rappids_planner_testing rappids_metrics rappids_sim
                       nlohmann_json::nlohmann_json yaml-cpp OpenMP::OpenMP_CXX
-                      PRIVATE ZLIB::ZLIB  # replay reads gzipped episode records
-                              $<BUILD_INTERFACE:rappids_build_info>)  # provenance.cpp
+                      PRIVATE $<BUILD_INTERFACE:rappids_build_info>)  # provenance.cpp
 # The shipped platform profiles (platform_profile_json.cpp falls back to them).
 target_compile_definitions(rappids_harness PRIVATE RAPPIDS_PLATFORMS_DIR="${PROJECT_SOURCE_DIR}/bench/platforms")
 rappids_export_library(rappids_harness harness)

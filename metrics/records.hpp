@@ -167,9 +167,12 @@ void from_json(const nlohmann::json& j, EpisodeRecord& episode);
 /// One JSON-lines line (compact JSON + '\n'); same record -> same bytes.
 std::string to_json_line(const EpisodeRecord& episode, FramesInJson frames = FramesInJson::kInclude);
 
-/// Reads a JSON-lines file of episodes (blank lines skipped). Errors name
-/// the file and the 1-based line number.
-std::vector<EpisodeRecord> read_json_lines(const std::filesystem::path& path);
+/// The episodes of a JSON-lines file, plain or gzip (read by
+/// record_lines.hpp: blank lines skipped, a torn last line dropped). A
+/// missing or unreadable file or a malformed line is a std::runtime_error, a
+/// line that is no valid EpisodeRecord a std::invalid_argument; each names
+/// the file (and the 1-based line).
+std::vector<EpisodeRecord> read_episode_records(const std::filesystem::path& path);
 
 // ---- Frames CSV (frames_csv.cpp) -------------------------------------------
 

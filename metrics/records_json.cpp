@@ -1,13 +1,13 @@
 // JSON (de)serialisation of FrameRecord / EpisodeRecord and JSON lines.
 #include <array>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
 #include "metrics/format_detail.hpp"
+#include "metrics/record_lines.hpp"
 #include "metrics/records.hpp"
 
 namespace rappids {
@@ -350,22 +350,15 @@ std::string to_json_line(const EpisodeRecord& episode, FramesInJson frames) {
   return line;
 }
 
-std::vector<EpisodeRecord> read_json_lines(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("read_json_lines: cannot open '" + path.string() + "'");
+std::vector<EpisodeRecord> read_episode_records(const std::filesystem::path& path) {
   std::vector<EpisodeRecord> out;
-  std::string line;
-  std::size_t line_no = 0;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+  for_each_record_line(path, {}, [&](json&& record, std::size_t line) {
     try {
-      out.push_back(episode_from_json(json::parse(line)));
+      out.push_back(episode_from_json(record));
     } catch (const std::exception& e) {
-      throw std::invalid_argument(path.string() + ":" + std::to_string(line_no) + ": " + e.what());
+      throw std::invalid_argument(path.string() + ":" + std::to_string(line) + ": " + e.what());
     }
-  }
-  if (in.bad()) throw std::runtime_error("read_json_lines: read error in '" + path.string() + "'");
+  });
   return out;
 }
 

@@ -12,6 +12,7 @@
 #include <unordered_set>
 
 #include "bench/harness/jsonl_file.hpp"
+#include "metrics/record_lines.hpp"
 
 namespace rappids {
 namespace {
@@ -84,7 +85,10 @@ BatchStats run_batch(const BatchWork& work, const BatchOptions& options) {
   std::size_t retried = 0;
   if (options.resume) {
     std::vector<nlohmann::json> kept;
-    for (auto& r : read_jsonl(options.out_file, /*repair=*/true)) {
+    RecordLinesOptions read;
+    read.missing = MissingRecordFile::kEmpty;  // nothing run yet
+    read.repair = true;                        // cut a torn last line off before appending
+    for (auto& r : read_record_lines(options.out_file, read)) {
       const std::string key = r.value("key", "");
       if (!index_of.count(key))
         throw std::runtime_error(options.out_file.string() + " holds a record with key '" + key +

@@ -5,8 +5,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 namespace rappids {
@@ -58,37 +56,6 @@ void JsonlAppender::append(const nlohmann::json& record) {
     errno = saved;
     throw;
   }
-}
-
-std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool repair) {
-  std::vector<nlohmann::json> records;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    if (!std::filesystem::exists(path)) return records;
-    throw io_error("cannot read", path);
-  }
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  std::size_t begin = 0, line_no = 0;
-  while (begin < text.size()) {
-    const std::size_t end = text.find('\n', begin);
-    if (end == std::string::npos) {  // torn last line
-      if (repair) std::filesystem::resize_file(path, begin);
-      break;
-    }
-    ++line_no;
-    if (end > begin) {
-      try {
-        records.push_back(nlohmann::json::parse(text.begin() + static_cast<std::ptrdiff_t>(begin),
-                                                text.begin() + static_cast<std::ptrdiff_t>(end)));
-      } catch (const nlohmann::json::parse_error& e) {
-        throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": malformed record: " + e.what());
-      }
-    }
-    begin = end + 1;
-  }
-  return records;
 }
 
 void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,

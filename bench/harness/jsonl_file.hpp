@@ -2,12 +2,12 @@
 // The JSON-lines file a run appends its episode records to. Each record is
 // written whole on an O_APPEND descriptor and synced, so a crash or kill
 // loses at most the records not yet written; a torn last line (the process
-// died inside write) is detected and cut off on resume. A failed append
+// died inside write) is detected and cut off on resume (the one reader,
+// metrics/record_lines.hpp, with `repair`). A failed append
 // (disk full, I/O error) cuts the file back to its last whole record before
 // it throws, so the file always ends in a whole record or, if even that cut
 // fails, in a torn line that resume cuts off.
 #include <filesystem>
-#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -37,12 +37,6 @@ class JsonlAppender {
   std::filesystem::path path_;
   WriteFunction write_;
 };
-
-/// Reads every complete record of a JSON-lines file. A last line without
-/// its newline is a torn write: it is dropped, and if `repair` is set the
-/// file is truncated to the last complete line. A malformed complete line is
-/// an error naming the file and line number. A missing file reads as empty.
-std::vector<nlohmann::json> read_jsonl(const std::filesystem::path& path, bool repair = false);
 
 /// Writes records to `path` atomically (metrics/file_write.hpp).
 void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,

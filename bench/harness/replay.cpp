@@ -1,11 +1,9 @@
 #include "bench/harness/replay.hpp"
 
-#include <zlib.h>
-
 #include <algorithm>
-#include <fstream>
-#include <string_view>
 #include <stdexcept>
+
+#include "metrics/record_lines.hpp"
 
 namespace rappids {
 namespace {
@@ -49,69 +47,6 @@ std::optional<JsonDifference> difference_at(const nlohmann::json& a, const nlohm
   }
   if (a != b) return JsonDifference{path, a, b};
   return std::nullopt;
-}
-
-// Calls f(line, line number) for every '\n'-terminated line of a plain or
-// gzip file, reading it in chunks (run files can be far larger than memory
-// wants to hold). An unterminated last line is a torn write: skipped.
-template <class F>
-void for_each_line(const fs::path& path, bool gzip, F&& f) {
-  gzFile gz = nullptr;
-  std::ifstream plain;
-  if (gzip) {
-    gz = gzopen(path.c_str(), "rb");
-    if (!gz) throw std::runtime_error("cannot open '" + path.string() + "'");
-  } else {
-    plain.open(path, std::ios::binary);
-    if (!plain) throw std::runtime_error("cannot open '" + path.string() + "'");
-  }
-  const auto close = [&] {
-    const int status = gz ? gzclose(gz) : Z_OK;
-    gz = nullptr;
-    return status;
-  };
-  try {
-    std::vector<char> buf(1 << 16);
-    std::string pending;
-    std::size_t line_no = 0;
-    while (true) {
-      std::size_t got = 0;
-      if (gz) {
-        const int n = gzread(gz, buf.data(), static_cast<unsigned>(buf.size()));
-        if (n < 0) {
-          int err = Z_OK;
-          throw std::runtime_error("cannot decompress '" + path.string() + "': " + gzerror(gz, &err));
-        }
-        got = static_cast<std::size_t>(n);
-      } else {
-        plain.read(buf.data(), static_cast<std::streamsize>(buf.size()));
-        if (plain.bad()) throw std::runtime_error("cannot read '" + path.string() + "'");
-        got = static_cast<std::size_t>(plain.gcount());
-      }
-      if (got == 0) break;
-      const std::size_t scanned = pending.size();  // holds no '\n'
-      pending.append(buf.data(), got);
-      std::size_t begin = 0;
-      for (std::size_t end = scanned; (end = pending.find('\n', end)) != std::string::npos; begin = ++end)
-        f(std::string_view(pending).substr(begin, end - begin), ++line_no);
-      pending.erase(0, begin);
-    }
-  } catch (...) {
-    close();
-    throw;
-  }
-  if (close() != Z_OK) throw std::runtime_error("cannot decompress '" + path.string() + "' (truncated?)");
-}
-
-// The "key" of a compact record line without parsing it: keys hold no '"'
-// or '\\', and inside JSON strings every '"' is escaped, so the first
-// `"key":"` is the record's own key (nested objects have none).
-std::string_view line_key(std::string_view line) {
-  constexpr std::string_view kTag = "\"key\":\"";
-  const std::size_t at = line.find(kTag);
-  if (at == std::string_view::npos) return {};
-  const std::size_t begin = at + kTag.size(), end = line.find('"', begin);
-  return end == std::string_view::npos ? std::string_view() : line.substr(begin, end - begin);
 }
 
 }  // namespace
@@ -166,21 +101,12 @@ std::map<std::string, nlohmann::json> read_run_records(const fs::path& run_dir, 
   const bool gzip = !fs::exists(plain);
   if (gzip && !fs::exists(gz))
     throw std::runtime_error(run_dir.string() + " holds neither episodes.jsonl nor episodes.jsonl.gz");
-  const fs::path& path = gzip ? gz : plain;
+  RecordLinesOptions options;
+  options.keys = keys;
   std::map<std::string, nlohmann::json> out;
-  for_each_line(path, gzip, [&](std::string_view line, std::size_t line_no) {
-    const std::string key(line_key(line));
-    if (key.empty() && line.find_first_not_of(" \t\r") != std::string_view::npos)
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) +
-                               ": not an episode record (no \"key\"; is this a rappids-bench run directory?)");
-    if (!keys.count(key) || out.count(key)) return;  // the first record of a key counts
-    nlohmann::json r;
-    try {
-      r = nlohmann::json::parse(line);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::runtime_error(path.string() + ":" + std::to_string(line_no) + ": malformed record: " + e.what());
-    }
-    if (r.is_object() && r.value("key", "") == key) out.emplace(key, std::move(r));
+  for_each_record_line(gzip ? gz : plain, options, [&](nlohmann::json&& record, std::size_t) {
+    std::string key = record.at("key").get<std::string>();
+    out.emplace(std::move(key), std::move(record));
   });
   return out;
 }

@@ -54,12 +54,12 @@ std::optional<JsonDifference> suite_difference(const nlohmann::json& recorded_su
 
 /// The records of `keys` in a run directory (key -> record; keys without a
 /// record are absent): DIR/episodes.jsonl, or if only that exists
-/// DIR/episodes.jsonl.gz (gzip, read with zlib). Streams the file and
-/// parses only the lines of those keys (a paper-size run holds gigabytes of
-/// frames); the first record of a key counts; an unterminated last line (a
-/// torn write) is ignored. Throws std::runtime_error naming the file if
-/// neither exists, it cannot be read, a wanted line is malformed, or a
-/// non-blank line holds no "key" (not a run's records).
+/// DIR/episodes.jsonl.gz, read by for_each_record_line with `keys` (only
+/// those lines are parsed: a paper-size run holds gigabytes of frames; the
+/// first record of a key counts; a torn last line is ignored). Throws
+/// std::runtime_error naming the directory if it holds neither file, or
+/// naming the file (and line) if it cannot be read, a wanted line is
+/// malformed, or a non-blank line holds no "key" (not a run's records).
 std::map<std::string, nlohmann::json> read_run_records(const std::filesystem::path& run_dir,
                                                        const std::set<std::string>& keys);
 

@@ -15,6 +15,7 @@
 #include "bench/harness/run_lock.hpp"
 #include "bench/harness/suite_episode.hpp"
 #include "metrics/difficulty_summary.hpp"
+#include "metrics/record_lines.hpp"
 #include "metrics/records.hpp"
 #include "metrics/report.hpp"
 #include "metrics/summary.hpp"
@@ -168,7 +169,7 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
   write_text_file_atomic(run_json.string(), run.dump(2) + "\n");
 
   // The shard is complete: make the file canonical (sorted by key) and report.
-  write_jsonl_atomic(batch.out_file, sorted_by_key(read_jsonl(batch.out_file)));
+  write_jsonl_atomic(batch.out_file, sorted_by_key(read_record_lines(batch.out_file)));
   write_run_reports(options.out_dir);
   return stats;
 }
@@ -182,7 +183,7 @@ nlohmann::json read_run_json(const fs::path& dir) {
 
 void write_run_reports(const fs::path& dir) {
   const nlohmann::json run = read_run_json(dir);
-  const std::vector<EpisodeRecord> episodes = read_json_lines(episodes_path(dir));
+  const std::vector<EpisodeRecord> episodes = read_episode_records(episodes_path(dir));
   std::set<std::string> variants;
   for (const auto& e : episodes) variants.insert(e.variant);
   SummaryOptions options;
@@ -282,7 +283,7 @@ std::size_t merge_runs(const fs::path& out_dir, const std::vector<fs::path>& sha
     shards.push_back({{"dir", dir.string()}, {"shard", shard.to_string()}, {"provenance", run.value("provenance", nlohmann::json())}});
     if (!fs::exists(records_file)) throw std::runtime_error("merge: '" + records_file.string() + "' is missing");
     std::size_t line = 0;
-    for (nlohmann::json& r : read_jsonl(records_file)) {
+    for (nlohmann::json& r : read_record_lines(records_file)) {
       ++line;
       const std::string where = records_file.string() + ": record " + std::to_string(line);
       if (!r.is_object() || !r.contains("key") || !r["key"].is_string())

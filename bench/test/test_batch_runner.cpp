@@ -18,6 +18,7 @@
 
 #include "bench/harness/batch_runner.hpp"
 #include "bench/harness/jsonl_file.hpp"
+#include "metrics/record_lines.hpp"
 
 namespace rappids {
 namespace {
@@ -48,7 +49,7 @@ BatchWork make_work(std::size_t n, std::atomic<int>* calls, std::size_t throw_at
 
 std::vector<std::string> sorted_lines(const std::filesystem::path& p) {
   std::vector<std::string> lines;
-  for (const auto& r : read_jsonl(p)) lines.push_back(r.dump());
+  for (const auto& r : read_record_lines(p)) lines.push_back(r.dump());
   std::sort(lines.begin(), lines.end());
   return lines;
 }
@@ -86,7 +87,7 @@ TEST(BatchRunner, RefusesToOverwriteWithoutResume) {
   o.out_file = p;
   run_batch(make_work(3, nullptr), o);
   EXPECT_THROW(run_batch(make_work(3, nullptr), o), std::runtime_error);
-  EXPECT_EQ(read_jsonl(p).size(), 3u);  // nothing lost
+  EXPECT_EQ(read_record_lines(p).size(), 3u);  // nothing lost
 }
 
 TEST(BatchRunner, ResumeRunsOnlyTheMissingJobsAndRepairsATornLine) {
@@ -97,7 +98,7 @@ TEST(BatchRunner, ResumeRunsOnlyTheMissingJobsAndRepairsATornLine) {
   run_batch(make_work(20, nullptr), o);
   // Simulate a run killed after 7 records, the 8th half-written.
   {
-    auto records = read_jsonl(full);
+    auto records = read_record_lines(full);
     std::ofstream out(part, std::ios::binary);
     for (int i = 0; i < 7; ++i) out << records[static_cast<std::size_t>(i)].dump() << '\n';
     out << records[7].dump().substr(0, 10);  // torn
@@ -160,7 +161,7 @@ TEST(BatchRunner, AThrowingJobIsRecordedAsErrorAndTheRunGoesOn) {
   EXPECT_EQ(s.ran, 10u);
   EXPECT_EQ(s.errors, 1u);
   int errors = 0;
-  for (const auto& r : read_jsonl(p)) {
+  for (const auto& r : read_record_lines(p)) {
     if (r.at("end") == "error") {
       ++errors;
       EXPECT_EQ(r.at("key"), "job4");
@@ -195,7 +196,7 @@ bool ends_in_whole_records(const std::filesystem::path& p) {
   if (text.empty()) return true;
   if (text.back() != '\n') return false;
   try {
-    read_jsonl(p);
+    read_record_lines(p);
   } catch (const std::exception&) {
     return false;
   }
@@ -227,7 +228,7 @@ TEST(BatchRunner, AFailedWriteStopsTheRunAndResumeGivesTheUninterruptedRecords) 
         f.write = fault;
         EXPECT_THROW(run_batch(make_work(kJobs, &calls), f), std::runtime_error);
         EXPECT_TRUE(ends_in_whole_records(p));
-        EXPECT_EQ(read_jsonl(p).size(), static_cast<std::size_t>(k - 1));
+        EXPECT_EQ(read_record_lines(p).size(), static_cast<std::size_t>(k - 1));
         // Stopped at the failed write: with one thread the k-th job was the last to run.
         if (threads == 1) EXPECT_EQ(calls.load(), k);
         else EXPECT_LE(calls.load(), k + threads);
@@ -249,8 +250,8 @@ TEST(BatchRunner, AFailedAtomicWriteKeepsTheOldFileAndLeavesNoTemporary) {
   const auto p = temp_file("atomic.jsonl");
   write_jsonl_atomic(p, {nlohmann::json{{"key", "old"}}});
   EXPECT_THROW(write_jsonl_atomic(p, {nlohmann::json{{"key", "new"}}}, TransientFault{1, true}), std::runtime_error);
-  ASSERT_EQ(read_jsonl(p).size(), 1u);
-  EXPECT_EQ(read_jsonl(p)[0].at("key"), "old");
+  ASSERT_EQ(read_record_lines(p).size(), 1u);
+  EXPECT_EQ(read_record_lines(p)[0].at("key"), "old");
   for (const auto& e : std::filesystem::directory_iterator(p.parent_path()))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
 }

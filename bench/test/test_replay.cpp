@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "bench/harness/jsonl_file.hpp"
+#include "metrics/record_lines.hpp"
 #include "bench/harness/replay.hpp"
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_run.hpp"
@@ -65,7 +66,7 @@ fs::path copy_run(const fs::path& from, const std::string& name, Edit edit) {
   const fs::path d = fresh_dir(name);
   fs::create_directories(d);
   fs::copy_file(from / "run.json", d / "run.json");
-  std::vector<nlohmann::json> records = read_jsonl(from / "episodes.jsonl");
+  std::vector<nlohmann::json> records = read_record_lines(from / "episodes.jsonl");
   for (auto& r : records) edit(r);
   write_jsonl_atomic(d / "episodes.jsonl", records);
   return d;
@@ -93,7 +94,7 @@ TEST_F(Replay, ReplayedEpisodesMatchTheRecordedRun) {
   const Result r = run(args);
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   std::map<std::string, nlohmann::json> recorded;
-  for (auto& rec : read_jsonl(*smoke_ / "episodes.jsonl")) recorded[rec.at("key")] = rec;
+  for (auto& rec : read_record_lines(*smoke_ / "episodes.jsonl")) recorded[rec.at("key")] = rec;
   for (const std::string& key : kKeys) {
     EXPECT_TRUE(contains(r.out, "MATCH " + key)) << r.out;
     const nlohmann::json doc = read_json(out / (episode_file_stem(key) + ".json"));
@@ -139,7 +140,7 @@ TEST_F(Replay, GzippedRecordsCompareLikePlainOnes) {
   EXPECT_TRUE(contains(r.out, "MATCH " + kKeys[0])) << r.out;
   // The gzip reader returns the plain file's records, exactly the keys asked for.
   std::map<std::string, nlohmann::json> all;
-  for (auto& rec : read_jsonl(*smoke_ / "episodes.jsonl")) all[rec.at("key")] = rec;
+  for (auto& rec : read_record_lines(*smoke_ / "episodes.jsonl")) all[rec.at("key")] = rec;
   std::set<std::string> keys{"nonexistent"};
   for (const auto& [key, rec] : all) keys.insert(key);
   EXPECT_EQ(read_run_records(d, keys), all);
@@ -222,7 +223,7 @@ TEST(ReplayFrames, FramesAreAddedAndLeftOutOfTheComparisonWhenTheSuiteKeepsNone)
   EXPECT_TRUE(doc.at("provenance").contains("command"));
   EXPECT_TRUE(fs::exists(d / "framed" / (episode_file_stem(key) + ".path_map.png")));
   // The framed replay's summary fields equal the recorded frameless record's.
-  for (auto& rec : read_jsonl(tiny_run / "episodes.jsonl")) {
+  for (auto& rec : read_record_lines(tiny_run / "episodes.jsonl")) {
     if (rec.at("key") != key) continue;
     nlohmann::json a = deterministic_view(rec), b = deterministic_view(ep);
     a.erase("frames");

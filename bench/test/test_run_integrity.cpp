@@ -19,7 +19,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/harness/jsonl_file.hpp"
+#include "metrics/record_lines.hpp"
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "bench/test/rappids_bench_process.hpp"
@@ -51,7 +51,7 @@ std::string write_suite(const std::string& name) {
   return p.string();
 }
 
-std::vector<nlohmann::json> records_of(const fs::path& dir) { return read_jsonl(dir / "episodes.jsonl"); }
+std::vector<nlohmann::json> records_of(const fs::path& dir) { return read_record_lines(dir / "episodes.jsonl"); }
 
 std::vector<std::string> deterministic(const fs::path& dir) {
   std::vector<std::string> out;

@@ -17,7 +17,7 @@
 #include <thread>
 #include <vector>
 
-#include "bench/harness/jsonl_file.hpp"
+#include "metrics/record_lines.hpp"
 #include "bench/harness/suite_run.hpp"
 #include "bench/test/rappids_bench_process.hpp"
 
@@ -37,7 +37,7 @@ fs::path fresh_dir(const std::string& name) { return test_process::fresh_dir("su
 /// The run's records without timings, sorted by key: what must be identical.
 std::vector<std::string> records(const fs::path& dir) {
   std::vector<std::string> out;
-  for (const auto& r : read_jsonl(dir / "episodes.jsonl")) out.push_back(deterministic_view(r).dump());
+  for (const auto& r : read_record_lines(dir / "episodes.jsonl")) out.push_back(deterministic_view(r).dump());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -140,7 +140,7 @@ TEST_F(SuiteRun, KilledRunResumesToTheUninterruptedResult) {
   }
   const auto recs = records(d);
   std::set<std::string> keys;
-  for (const auto& r : read_jsonl(file)) keys.insert(r.at("key").get<std::string>());
+  for (const auto& r : read_record_lines(file)) keys.insert(r.at("key").get<std::string>());
   EXPECT_EQ(keys.size(), recs.size()) << "an episode ran twice";
   EXPECT_EQ(recs, records(*reference_));
 }

@@ -296,7 +296,7 @@ TEST(Records, JsonLinesFile) {
     std::ofstream out(path, std::ios::binary | std::ios::app);
     out << to_json_line(eps[2]);
   }
-  const auto back = read_json_lines(path);
+  const auto back = read_episode_records(path);
   ASSERT_EQ(back.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) expect_same(eps[i], back[i]);
   {
@@ -304,13 +304,13 @@ TEST(Records, JsonLinesFile) {
     out << "\n{\"schema\": 1}\n";  // blank line, then a bad line 5
   }
   try {
-    read_json_lines(path);
+    read_episode_records(path);
     ADD_FAILURE() << "bad line accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find(":5:"), std::string::npos) << e.what();
   }
   std::filesystem::remove(path);
-  EXPECT_THROW(read_json_lines(path), std::runtime_error);
+  EXPECT_THROW(read_episode_records(path), std::runtime_error);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "metrics/records.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 namespace {
@@ -44,10 +45,6 @@ const CauseName& entry(EndCause cause) {
   throw std::invalid_argument("EndCause: value " + std::to_string(static_cast<int>(cause)) + " has no name");
 }
 
-void bad(const std::string& field, const std::string& requirement, double got) {
-  throw std::invalid_argument(field + " " + requirement + ", got " + std::to_string(got));
-}
-
 bool nan_or_nonnegative(double x) { return std::isnan(x) || (std::isfinite(x) && x >= 0.0); }
 
 }  // namespace
@@ -80,25 +77,25 @@ GroundReason ground_reason_from_string(std::string_view name) {
 }
 
 void CollisionEvidence::validate() const {
-  if (surface != "tree" && surface != "bush" && surface != "ground" && surface != "mesh")
-    throw std::invalid_argument("CollisionEvidence.surface must be tree, bush, ground or mesh, got '" + surface + "'");
+  check::one_of("CollisionEvidence.surface", surface, {"tree", "bush", "ground", "mesh"});
   const std::pair<const char*, double> nonnegative[] = {
       {"since_plan_s", since_plan_s},          {"outside_px", outside_px},
       {"image_depth_m", image_depth_m},        {"tracking_error_m", tracking_error_m},
       {"plan_clearance_m", plan_clearance_m},
       {"tracking_margin_m", tracking_margin_m}};
   for (const auto& [name, value] : nonnegative)
-    if (!nan_or_nonnegative(value)) bad(std::string("CollisionEvidence.") + name, "must be NaN or >= 0", value);
+    check::require(nan_or_nonnegative(value), std::string("CollisionEvidence.") + name, "must be NaN or >= 0", value);
   if ((surface == "ground") != (ground_reason != GroundReason::kNone))
-    throw std::invalid_argument("CollisionEvidence.ground_reason must be set iff surface is ground, got '" +
-                                std::string(to_string(ground_reason)) + "' on " + surface);
+    check::fail_text("CollisionEvidence.ground_reason", "must be set iff surface is ground (surface " +
+                                                             check::quoted(surface) + ")",
+                     check::quoted(to_string(ground_reason)));
 }
 
 void TimeoutEvidence::validate() const {
-  if (!(std::isfinite(window_s) && window_s > 0.0)) bad("TimeoutEvidence.window_s", "must be finite and > 0", window_s);
-  if (!std::isfinite(progress_m)) bad("TimeoutEvidence.progress_m", "must be finite", progress_m);
-  if (!(std::isnan(found_share) || (found_share >= 0.0 && found_share <= 1.0)))
-    bad("TimeoutEvidence.found_share", "must be NaN or in [0, 1]", found_share);
+  check::positive("TimeoutEvidence.window_s", window_s);
+  check::finite("TimeoutEvidence.progress_m", progress_m);
+  check::require(std::isnan(found_share) || (found_share >= 0.0 && found_share <= 1.0), "TimeoutEvidence.found_share",
+                 "must be NaN or in [0, 1]", found_share);
 }
 
 }  // namespace rappids

@@ -126,7 +126,8 @@ void for_each_record_line(const fs::path& path, const RecordLinesOptions& option
     }
     if (!options.keys->count(key) || found.count(key)) return;
     json r = parse_record(line, path, line_no);
-    if (const auto it = r.find("key"); it == r.end() || *it != key) return;  // the text was not its own key
+    const auto own = r.find("key");
+    if (own == r.end() || !own->is_string() || own->get_ref<const std::string&>() != key) return;  // not its own key
     found.insert(key);
     on_record(std::move(r), line_no);
   };

@@ -2,31 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 #include <utility>
 
 #include "metrics/statistics.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 namespace {
 
-std::string num(double x) {
-  std::ostringstream s;
-  s.precision(17);
-  s << x;
-  return s.str();
-}
-
-[[noreturn]] void bad(const std::string& where, const std::string& field, const std::string& value,
-                      const std::string& why) {
-  throw std::invalid_argument(where + "." + field + " = " + value + ": " + why);
-}
-
-void require_nan_or_nonneg(const std::string& where, const char* field, double x) {
-  if (!std::isnan(x) && !(x >= 0.0 && std::isfinite(x))) {
-    bad(where, field, num(x), "must be NaN or finite and >= 0");
-  }
+void nan_or_non_negative(const std::string& field, double x) {
+  check::require(std::isnan(x) || (std::isfinite(x) && x >= 0.0), field, "must be NaN or finite and >= 0", x);
 }
 
 }  // namespace
@@ -53,77 +39,65 @@ EpisodeEnd episode_end_from_string(std::string_view name) {
 }
 
 void FrameRecord::validate() const {
-  const std::string where = "FrameRecord";
-  if (!(std::isfinite(t_s) && t_s >= 0.0)) bad(where, "t_s", num(t_s), "must be finite and >= 0");
-  require_nan_or_nonneg(where, "latency_cpu_s", latency_cpu_s);
-  require_nan_or_nonneg(where, "latency_wall_s", latency_wall_s);
-  require_nan_or_nonneg(where, "model_time_s", model_time_s);
+  check::non_negative("FrameRecord.t_s", t_s);
+  nan_or_non_negative("FrameRecord.latency_cpu_s", latency_cpu_s);
+  nan_or_non_negative("FrameRecord.latency_wall_s", latency_wall_s);
+  nan_or_non_negative("FrameRecord.model_time_s", model_time_s);
   if (timing) {
-    if (!(std::isfinite(timing->camera_latency_s) && timing->camera_latency_s >= 0.0))
-      bad(where, "timing.camera_latency_s", num(timing->camera_latency_s), "must be finite and >= 0");
-    if (!(std::isfinite(timing->planner_latency_s) && timing->planner_latency_s >= 0.0))
-      bad(where, "timing.planner_latency_s", num(timing->planner_latency_s), "must be finite and >= 0");
-    if (!(timing->effect_t_s >= t_s)) bad(where, "timing.effect_t_s", num(timing->effect_t_s), "must be >= t_s");
+    check::non_negative("FrameRecord.timing.camera_latency_s", timing->camera_latency_s);
+    check::non_negative("FrameRecord.timing.planner_latency_s", timing->planner_latency_s);
+    check::require(timing->effect_t_s >= t_s, "FrameRecord.timing.effect_t_s", "must be >= t_s (" + check::number(t_s) + ")",
+                   timing->effect_t_s);
   }
-  if (candidates_better > candidates_sampled) {
-    bad(where, "candidates_better", std::to_string(candidates_better),
-        "exceeds candidates_sampled = " + std::to_string(candidates_sampled));
-  }
-  if (status.total() > candidates_sampled) {
-    bad(where, "status", "total " + std::to_string(status.total()),
-        "exceeds candidates_sampled = " + std::to_string(candidates_sampled));
-  }
-  if (!std::isnan(battery_V) && !(battery_V > 0.0 && std::isfinite(battery_V))) {
-    bad(where, "battery_V", num(battery_V), "must be NaN or finite and > 0");
-  }
-  if (!std::isfinite(k_V)) bad(where, "k_V", num(k_V), "must be finite");
-  if (!std::isfinite(k_M)) bad(where, "k_M", num(k_M), "must be finite");
+  const std::string sampled = " (" + check::number(candidates_sampled) + ")";
+  check::require(candidates_better <= candidates_sampled, "FrameRecord.candidates_better",
+                 "must be <= candidates_sampled" + sampled, candidates_better);
+  check::require(status.total() <= candidates_sampled, "FrameRecord.status",
+                 "total must be <= candidates_sampled" + sampled, status.total());
+  check::require(std::isnan(battery_V) || (std::isfinite(battery_V) && battery_V > 0.0), "FrameRecord.battery_V",
+                 "must be NaN or finite and > 0", battery_V);
+  check::finite("FrameRecord.k_V", k_V);
+  check::finite("FrameRecord.k_M", k_M);
 }
 
 void EpisodeRecord::validate() const {
-  const std::string where = "EpisodeRecord";
-  if (variant.empty()) bad(where, "variant", "\"\"", "must not be empty");
-  if (scene_set.empty()) bad(where, "scene_set", "\"\"", "must not be empty");
+  check::non_empty("EpisodeRecord.variant", variant);
+  check::non_empty("EpisodeRecord.scene_set", scene_set);
   if (end == EpisodeEnd::kReached) {
-    if (!(std::isfinite(time_to_goal_s) && time_to_goal_s >= 0.0)) {
-      bad(where, "time_to_goal_s", num(time_to_goal_s), "must be finite and >= 0 when end = reached");
-    }
-  } else if (!std::isnan(time_to_goal_s)) {
-    bad(where, "time_to_goal_s", num(time_to_goal_s),
-        "must be NaN when end = " + std::string(to_string(end)));
+    check::require(std::isfinite(time_to_goal_s) && time_to_goal_s >= 0.0, "EpisodeRecord.time_to_goal_s",
+                   "must be finite and >= 0 when end = reached", time_to_goal_s);
+  } else {
+    check::require(std::isnan(time_to_goal_s), "EpisodeRecord.time_to_goal_s",
+                   "must be NaN when end = " + std::string(to_string(end)), time_to_goal_s);
   }
   (void)to_string(end);  // rejects out-of-range enum values
-  if (!std::isnan(end_time_s) && !(end_time_s >= 0.0)) {
-    bad(where, "end_time_s", num(end_time_s), "must be NaN or >= 0");
+  check::require(std::isnan(end_time_s) || end_time_s >= 0.0, "EpisodeRecord.end_time_s", "must be NaN or >= 0",
+                 end_time_s);
+  nan_or_non_negative("EpisodeRecord.path_length_m", path_length_m);
+  nan_or_non_negative("EpisodeRecord.mean_speed_mps", mean_speed_mps);
+  nan_or_non_negative("EpisodeRecord.max_speed_mps", max_speed_mps);
+  nan_or_non_negative("EpisodeRecord.tracking_error_mean_m", tracking_error_mean_m);
+  nan_or_non_negative("EpisodeRecord.tracking_error_max_m", tracking_error_max_m);
+  nan_or_non_negative("EpisodeRecord.squared_jerk_integral", squared_jerk_integral);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const double v = max_abs_v_W[static_cast<int>(i)];
+    check::require(std::isnan(v) || v >= 0.0, check::indexed("EpisodeRecord.max_abs_v_W", i), "must be NaN or >= 0", v);
   }
-  require_nan_or_nonneg(where, "path_length_m", path_length_m);
-  require_nan_or_nonneg(where, "mean_speed_mps", mean_speed_mps);
-  require_nan_or_nonneg(where, "max_speed_mps", max_speed_mps);
-  require_nan_or_nonneg(where, "tracking_error_mean_m", tracking_error_mean_m);
-  require_nan_or_nonneg(where, "tracking_error_max_m", tracking_error_max_m);
-  require_nan_or_nonneg(where, "squared_jerk_integral", squared_jerk_integral);
-  for (int i = 0; i < 3; ++i) {
-    if (!std::isnan(max_abs_v_W[i]) && !(max_abs_v_W[i] >= 0.0)) {
-      bad(where, "max_abs_v_W[" + std::to_string(i) + "]", num(max_abs_v_W[i]), "must be NaN or >= 0");
-    }
+  for (const auto& [name, x] : {std::pair{"p50", latency_cpu_s.p50}, std::pair{"p90", latency_cpu_s.p90},
+                               std::pair{"p99", latency_cpu_s.p99}, std::pair{"max", latency_cpu_s.max},
+                               std::pair{"mean", latency_cpu_s.mean}}) {
+    nan_or_non_negative(std::string("EpisodeRecord.latency_cpu_s.") + name, x);
   }
-  for (const auto& [name, x] : {std::pair{"latency_cpu_s.p50", latency_cpu_s.p50},
-                               std::pair{"latency_cpu_s.p90", latency_cpu_s.p90},
-                               std::pair{"latency_cpu_s.p99", latency_cpu_s.p99},
-                               std::pair{"latency_cpu_s.max", latency_cpu_s.max},
-                               std::pair{"latency_cpu_s.mean", latency_cpu_s.mean}}) {
-    require_nan_or_nonneg(where, name, x);
-  }
-  if (cause != EndCause::kUnknown && end_of(cause) != end) {
-    bad(where, "cause", std::string(to_string(cause)), "must be a cause of end = " + std::string(to_string(end)));
-  }
+  if (cause != EndCause::kUnknown && end_of(cause) != end)
+    check::fail_text("EpisodeRecord.cause", "must be a cause of end = " + std::string(to_string(end)),
+                     check::quoted(to_string(cause)));
   const bool known = cause != EndCause::kUnknown;
-  if (collision.has_value() != (known && end == EpisodeEnd::kCollision)) {
-    bad(where, "collision", collision ? "present" : "absent", "must be present iff end = collision with a known cause");
-  }
-  if (timeout.has_value() != (known && end == EpisodeEnd::kTimeout)) {
-    bad(where, "timeout", timeout ? "present" : "absent", "must be present iff end = timeout with a known cause");
-  }
+  if (collision.has_value() != (known && end == EpisodeEnd::kCollision))
+    check::fail_text("EpisodeRecord.collision", "must be present iff end = collision with a known cause",
+                     collision ? "present" : "absent");
+  if (timeout.has_value() != (known && end == EpisodeEnd::kTimeout))
+    check::fail_text("EpisodeRecord.timeout", "must be present iff end = timeout with a known cause",
+                     timeout ? "present" : "absent");
   if (collision) collision->validate();
   if (timeout) timeout->validate();
   for (std::size_t i = 0; i < frames.size(); ++i) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
 #include "scenes/random.hpp"
 
 namespace rappids {
@@ -23,7 +24,7 @@ void require_no_nan(std::span<const double> xs, const char* what) {
 
 void require_probability(double q, const char* what) {
   if (!(q >= 0.0 && q <= 1.0)) {
-    throw std::invalid_argument(std::string(what) + ": q = " + std::to_string(q) +
+    throw std::invalid_argument(std::string(what) + ": q = " + check::number(q) +
                                 " is outside [0, 1]");
   }
 }
@@ -102,7 +103,7 @@ ConfidenceInterval wilson_interval(std::uint64_t k, std::uint64_t n, double z) {
                                 std::to_string(n));
   }
   if (!(z > 0.0) || !std::isfinite(z)) {
-    throw std::invalid_argument("wilson_interval: z = " + std::to_string(z) +
+    throw std::invalid_argument("wilson_interval: z = " + check::number(z) +
                                 " must be finite and > 0");
   }
   if (n == 0) return {};
@@ -146,14 +147,8 @@ McNemarResult mcnemar_exact(std::uint64_t b, std::uint64_t c) {
 }
 
 void BootstrapOptions::validate() const {
-  if (resamples < 1) {
-    throw std::invalid_argument("BootstrapOptions.resamples = " + std::to_string(resamples) +
-                                " must be >= 1");
-  }
-  if (!(confidence > 0.0 && confidence < 1.0)) {
-    throw std::invalid_argument("BootstrapOptions.confidence = " + std::to_string(confidence) +
-                                " must be in (0, 1)");
-  }
+  check::at_least("BootstrapOptions.resamples", resamples, 1);
+  check::require(confidence > 0.0 && confidence < 1.0, "BootstrapOptions.confidence", "must be in (0, 1)", confidence);
 }
 
 BootstrapResult paired_bootstrap_mean_diff(std::span<const double> a, std::span<const double> b,

@@ -8,7 +8,7 @@
 namespace rappids {
 
 void PlatformProfile::validate() const {
-  if (name.empty()) throw std::invalid_argument("PlatformProfile.name is empty");
+  check::non_empty("PlatformProfile.name", name);
   bool any = false;
   for (int i = 0; i < kNumCostKinds; ++i) {
     const double s = seconds_per[static_cast<std::size_t>(i)];
@@ -17,7 +17,7 @@ void PlatformProfile::validate() const {
                    s);
     any = any || s > 0.0;
   }
-  if (!any) throw std::invalid_argument("PlatformProfile '" + name + "': every cost is 0");
+  if (!any) check::fail_text("PlatformProfile.seconds_per", "must hold a cost > 0 (profile '" + name + "')", "all 0");
 }
 
 double modelled_seconds(const PlanCostCounts& counts, const PlatformProfile& profile) {

@@ -6,29 +6,27 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 namespace {
-[[noreturn]] void bad(const std::string& field, double value) {
-  throw std::invalid_argument(field + " is invalid: " + std::to_string(value));
-}
-
 int read_int(ParamReader& r, const std::string& key, int fallback) {
   const double x = r.get(key, fallback);
   if (!(std::isfinite(x) && x == std::floor(x) && std::abs(x) < 1e9))
     throw std::invalid_argument("strategy 'depth-room': parameter '" + key + "' must be an integer, got " +
-                                std::to_string(x));
+                                check::number(x));
   return static_cast<int>(x);
 }
 }  // namespace
 
 void DepthRoomParams::validate() const {
-  if (!(margin >= 0.0 && margin < 0.5)) bad("DepthRoomParams.margin", margin);
+  check::require(margin >= 0.0 && margin < 0.5, "DepthRoomParams.margin", "must be in [0, 0.5)", margin);
   ranges.validate();
-  if (!(clearance > 0.0 && std::isfinite(clearance))) bad("DepthRoomParams.clearance", clearance);
-  if (block < 1) bad("DepthRoomParams.block", block);
-  if (max_draws < 1) bad("DepthRoomParams.max_draws", max_draws);
-  if (spread < 0) bad("DepthRoomParams.spread", spread);
+  check::positive("DepthRoomParams.clearance", clearance);
+  check::at_least("DepthRoomParams.block", block, 1);
+  check::at_least("DepthRoomParams.max_draws", max_draws, 1);
+  check::at_least("DepthRoomParams.spread", spread, 0);
 }
 
 namespace {

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 // Geometry of the separation tests (all planes pass through the origin).
 //
 // A pixel with left boundary column c and depth d (the first obstacle it
@@ -53,7 +55,7 @@ Pyramid Pyramid::from_bounds(int left, int top, int right, int bottom, double de
   if (!(left < right) || !(top < bottom) || !(depth > 0.0))
     throw std::invalid_argument("Pyramid::from_bounds: invalid bounds [" + std::to_string(left) +
                                 "," + std::to_string(right) + "]x[" + std::to_string(top) + "," +
-                                std::to_string(bottom) + "] depth " + std::to_string(depth));
+                                std::to_string(bottom) + "] depth " + check::number(depth));
   Pyramid p;
   p.left = left;
   p.top = top;

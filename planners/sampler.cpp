@@ -4,23 +4,21 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
-namespace {
-[[noreturn]] void bad(const std::string& field, double value) {
-  throw std::invalid_argument(field + " is invalid: " + std::to_string(value));
-}
-}  // namespace
-
 void EndpointRanges::validate() const {
-  if (!(d_min > 0.0 && std::isfinite(d_min))) bad("EndpointRanges.d_min", d_min);
-  if (!(d_max >= d_min && std::isfinite(d_max))) bad("EndpointRanges.d_max", d_max);
-  if (!(T_min > 0.0 && std::isfinite(T_min))) bad("EndpointRanges.T_min", T_min);
-  if (!(T_max >= T_min && std::isfinite(T_max))) bad("EndpointRanges.T_max", T_max);
+  check::positive("EndpointRanges.d_min", d_min);
+  check::require(std::isfinite(d_max) && d_max >= d_min, "EndpointRanges.d_max",
+                 "must be finite and >= d_min (" + check::number(d_min) + ")", d_max);
+  check::positive("EndpointRanges.T_min", T_min);
+  check::require(std::isfinite(T_max) && T_max >= T_min, "EndpointRanges.T_max",
+                 "must be finite and >= T_min (" + check::number(T_min) + ")", T_max);
 }
 
 FovSampler::FovSampler(double margin, const EndpointRanges& ranges) : margin_(margin), ranges_(ranges) {
-  if (!(margin >= 0.0 && margin < 0.5)) bad("FovSampler.margin", margin);
+  check::require(margin >= 0.0 && margin < 0.5, "FovSampler.margin", "must be in [0, 0.5)", margin);
   ranges_.validate();
 }
 

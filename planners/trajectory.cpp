@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 namespace {
 
@@ -118,7 +120,7 @@ Trajectory Trajectory::transformed(const Eigen::Matrix3d& R, const Eigen::Vector
 Trajectory Trajectory::tail_from(double t0) const {
   if (!(t0 >= 0.0 && t0 < T_)) {
     throw std::invalid_argument("Trajectory::tail_from: t0 must be in [0, T) with T = " +
-                                std::to_string(T_) + ", got " + std::to_string(t0));
+                                check::number(T_) + ", got " + check::number(t0));
   }
   // Taylor shift: c'_k = sum_{j >= k} binom(j, k) c_j t0^(j - k), done as
   // repeated synthetic division by (t - t0) (exact in exact arithmetic).

@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 namespace {
 
@@ -149,23 +151,25 @@ Eigen::Isometry3d DepthCameraSpec::default_X_BC() {
 
 void DepthCameraSpec::validate() const {
   intrinsics.validate();
-  if (!(intrinsics.min_range >= 0.001))
-    throw std::invalid_argument("DepthCameraSpec.intrinsics.min_range is invalid (must be >= 0.001 m, 1 mm): " +
-                                std::to_string(intrinsics.min_range));
-  if (!(intrinsics.max_range * 1000.0 <= 65535.0))
-    throw std::invalid_argument("DepthCameraSpec.intrinsics.max_range is invalid (must be <= 65.535 m for uint16 mm): " +
-                                std::to_string(intrinsics.max_range));
-  if (!std::isfinite(intrinsics.cx) || !std::isfinite(intrinsics.cy) || !std::isfinite(intrinsics.fx) ||
-      !std::isfinite(intrinsics.fy))
-    throw std::invalid_argument("DepthCameraSpec.intrinsics has a non-finite focal length or principal point");
-  if (!X_BC.matrix().allFinite()) throw std::invalid_argument("DepthCameraSpec.X_BC is not finite");
+  check::require(intrinsics.min_range >= 0.001, "DepthCameraSpec.intrinsics.min_range", "must be >= 0.001 m (1 mm)",
+                 intrinsics.min_range);
+  check::require(intrinsics.max_range * 1000.0 <= 65535.0, "DepthCameraSpec.intrinsics.max_range",
+                 "must be <= 65.535 m (uint16 mm)", intrinsics.max_range);
+  check::finite("DepthCameraSpec.intrinsics.fx", intrinsics.fx);
+  check::finite("DepthCameraSpec.intrinsics.fy", intrinsics.fy);
+  check::finite("DepthCameraSpec.intrinsics.cx", intrinsics.cx);
+  check::finite("DepthCameraSpec.intrinsics.cy", intrinsics.cy);
+  const Eigen::Matrix4d X = X_BC.matrix();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      check::finite("DepthCameraSpec.X_BC(" + std::to_string(r) + ", " + std::to_string(c) + ")", X(r, c));
   const Eigen::Matrix3d R = X_BC.linear();
   const double ortho_err = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (!(ortho_err < 1e-9) || !(R.determinant() > 0.0))
-    throw std::invalid_argument("DepthCameraSpec.X_BC is not a rigid transform (rotation error " +
-                                std::to_string(ortho_err) + ")");
+  check::require(ortho_err < 1e-9, "DepthCameraSpec.X_BC", "must be a rigid transform (|R^T R - I| < 1e-9)",
+                 ortho_err);
+  check::require(R.determinant() > 0.0, "DepthCameraSpec.X_BC", "must be a rotation (det R > 0)", R.determinant());
   noise.validate();
-  if (!(threads >= 1)) throw std::invalid_argument("DepthCameraSpec.threads is invalid: " + std::to_string(threads));
+  check::at_least("DepthCameraSpec.threads", threads, 1);
 }
 
 DepthCamera::DepthCamera(const DepthCameraSpec& spec) : spec_(spec) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "scenes/check.hpp"
 #include "scenes/embree_internal.hpp"
 #include "scenes/ground_extent.hpp"
 #include "scenes/mesh_check.hpp"
@@ -18,11 +19,9 @@
 namespace rappids {
 
 void EmbreeSceneOptions::validate() const {
-  if (std::isnan(max_segment_length))
-    throw std::invalid_argument("EmbreeSceneOptions.max_segment_length is invalid: nan");
-  if (kernel_isa != "auto" && kernel_isa != "sse2" && kernel_isa != "avx2" && kernel_isa != "avx512")
-    throw std::invalid_argument("EmbreeSceneOptions.kernel_isa is invalid: \"" + kernel_isa +
-                                "\" (valid: auto, sse2, avx2, avx512)");
+  check::require(!std::isnan(max_segment_length), "EmbreeSceneOptions.max_segment_length",
+                 "must be a number (<= 0 disables splitting)", max_segment_length);
+  check::one_of("EmbreeSceneOptions.kernel_isa", kernel_isa, {"auto", "sse2", "avx2", "avx512"});
 }
 
 namespace {
@@ -52,37 +51,40 @@ void cone_bounds(const RTCBoundsFunctionArguments* args) {
   b->upper_z = round_up(box.hi.z() + pad);
 }
 
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+// Every coordinate finite: "<field>[k] must be finite, got nan".
+void check_finite_point(const std::string& field, const Eigen::Vector3d& v) {
+  for (int k = 0; k < 3; ++k) check::finite(check::indexed(field, static_cast<std::size_t>(k)), v[k]);
+}
 
 void validate_geometry(const SceneGeometry& geometry) {
   for (std::size_t i = 0; i < geometry.cones.size(); ++i) {
     const Cone& c = geometry.cones[i];
-    const std::string name = "SceneGeometry.cones[" + std::to_string(i) + "]";
-    if (!finite(c.a) || !finite(c.b)) throw std::invalid_argument(name + " has a non-finite end point");
-    if (!((c.b - c.a).norm() > 0.0)) throw std::invalid_argument(name + " has zero length");
-    if (!(c.ra > 0.0) || !std::isfinite(c.ra)) throw std::invalid_argument(name + ".ra is invalid: " + std::to_string(c.ra));
-    if (!(c.rb > 0.0) || !std::isfinite(c.rb)) throw std::invalid_argument(name + ".rb is invalid: " + std::to_string(c.rb));
+    const std::string name = check::indexed("SceneGeometry.cones", i);
+    check_finite_point(name + ".a", c.a);
+    check_finite_point(name + ".b", c.b);
+    check::require((c.b - c.a).norm() > 0.0, name, "must have a length > 0 (|b - a|)", (c.b - c.a).norm());
+    check::positive(name + ".ra", c.ra);
+    check::positive(name + ".rb", c.rb);
   }
   for (std::size_t i = 0; i < geometry.spheres.size(); ++i) {
     const Sphere& s = geometry.spheres[i];
-    const std::string name = "SceneGeometry.spheres[" + std::to_string(i) + "]";
-    if (!finite(s.center)) throw std::invalid_argument(name + ".center is not finite");
-    if (!(s.radius > 0.0) || !std::isfinite(s.radius))
-      throw std::invalid_argument(name + ".radius is invalid: " + std::to_string(s.radius));
+    const std::string name = check::indexed("SceneGeometry.spheres", i);
+    check_finite_point(name + ".center", s.center);
+    check::positive(name + ".radius", s.radius);
   }
   const Ground& g = geometry.ground;
-  if (!std::isfinite(g.z0)) throw std::invalid_argument("SceneGeometry.ground.z0 is not finite");
+  check::finite("SceneGeometry.ground.z0", g.z0);
   if (g.rough) {
-    if (g.nx < 2) throw std::invalid_argument("SceneGeometry.ground.nx is invalid: " + std::to_string(g.nx));
-    if (g.ny < 2) throw std::invalid_argument("SceneGeometry.ground.ny is invalid: " + std::to_string(g.ny));
-    if (!(g.cell > 0.0) || !std::isfinite(g.cell))
-      throw std::invalid_argument("SceneGeometry.ground.cell is invalid: " + std::to_string(g.cell));
-    if (g.heights.size() != static_cast<std::size_t>(g.nx) * g.ny)
-      throw std::invalid_argument("SceneGeometry.ground.heights has " + std::to_string(g.heights.size()) +
-                                  " values, expected nx*ny = " + std::to_string(static_cast<std::size_t>(g.nx) * g.ny));
-    for (double h : g.heights)
-      if (!std::isfinite(h)) throw std::invalid_argument("SceneGeometry.ground.heights has a non-finite value");
-    if (!g.origin.allFinite()) throw std::invalid_argument("SceneGeometry.ground.origin is not finite");
+    check::at_least("SceneGeometry.ground.nx", g.nx, 2);
+    check::at_least("SceneGeometry.ground.ny", g.ny, 2);
+    check::positive("SceneGeometry.ground.cell", g.cell);
+    const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+    check::require(g.heights.size() == cells, "SceneGeometry.ground.heights",
+                   "must hold nx*ny = " + check::number(cells) + " values", g.heights.size());
+    for (std::size_t i = 0; i < g.heights.size(); ++i)
+      check::finite(check::indexed("SceneGeometry.ground.heights", i), g.heights[i]);
+    check::finite("SceneGeometry.ground.origin.x", g.origin.x());
+    check::finite("SceneGeometry.ground.origin.y", g.origin.y());
   }
   if (!geometry.mesh.empty() || !geometry.mesh.vertices.empty()) {
     TriangleMesh rounded = geometry.mesh;  // as rendered: float vertices

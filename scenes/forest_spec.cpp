@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 namespace {
 
@@ -11,35 +13,33 @@ constexpr double kHalfPi = 1.5707963267948966;
 // Sanity caps so a typo cannot exhaust memory.
 constexpr double kMaxExpectedCount = 1e6;   // trees or bushes per scene
 
-[[noreturn]] void too_costly(const std::string& field, double value, const std::string& what, double asked,
-                             double limit, const std::string& how) {
+// "about 2.35e+06": the estimates are not exact, three digits say enough.
+std::string about(double v) {
   std::ostringstream os;
   os.precision(3);
-  os << "ForestSpec." << field << " is invalid: " << value << " (the scene would hold about " << asked << " " << what
-     << ": " << how << "; the limit is " << limit << ")";
-  throw std::invalid_argument(os.str());
+  os << v;
+  return os.str();
 }
 
-[[noreturn]] void fail(const std::string& field, double value, const char* rule) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "ForestSpec." << field << " is invalid: " << value << " (" << rule << ")";
-  throw std::invalid_argument(os.str());
+[[noreturn]] void too_costly(const std::string& field, double value, const std::string& what, double asked,
+                             double limit, const std::string& how) {
+  check::fail("ForestSpec." + field,
+              "must keep the scene within the limit of " + about(limit) + " " + what + " (it would hold about " +
+                  about(asked) + " " + what + ": " + how + ")",
+              value);
 }
 
-void check_finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) fail(field, v, "must be finite");
+[[noreturn]] void fail(const std::string& field, double value, const std::string& rule) {
+  check::fail("ForestSpec." + field, rule, value);
 }
-void check_positive(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) fail(field, v, "must be finite and > 0");
-}
-void check_nonnegative(const std::string& field, double v) {
-  if (!(std::isfinite(v) && v >= 0.0)) fail(field, v, "must be finite and >= 0");
-}
+
+void check_finite(const std::string& field, double v) { check::finite("ForestSpec." + field, v); }
+void check_positive(const std::string& field, double v) { check::positive("ForestSpec." + field, v); }
+void check_nonnegative(const std::string& field, double v) { check::non_negative("ForestSpec." + field, v); }
 void check_range(const std::string& field, const Interval& r) {
   check_finite(field + ".min", r.min);
   check_finite(field + ".max", r.max);
-  if (r.min > r.max) fail(field + ".min", r.min, "must be <= max");
+  if (r.min > r.max) fail(field + ".min", r.min, "must be <= " + field + ".max (" + check::number(r.max) + ")");
 }
 void check_positive_range(const std::string& field, const Interval& r) {
   check_range(field, r);
@@ -57,7 +57,7 @@ void ForestSpec::validate() const {
   check_positive("width", width);
   check_nonnegative("density", density);
   if (density * length * width > kMaxExpectedCount)
-    fail("density", density, "expected tree count density*length*width must be <= 1e6");
+    fail("density", density, "must keep the expected tree count density*length*width <= 1e6");
 
   check_positive_range("trunk_radius", trunk_radius);
   check_positive_range("trunk_height", trunk_height);
@@ -66,9 +66,10 @@ void ForestSpec::validate() const {
   if (!(max_lean < kHalfPi)) fail("max_lean", max_lean, "must be < pi/2");
   check_nonnegative("trunk_sink", trunk_sink);
 
-  if (branch_count.min < 0) fail("branch_count.min", branch_count.min, "must be >= 0");
-  if (branch_count.min > branch_count.max) fail("branch_count.min", branch_count.min, "must be <= max");
-  if (branch_count.max > 1000) fail("branch_count.max", branch_count.max, "must be <= 1000");
+  check::at_least("ForestSpec.branch_count.min", branch_count.min, 0);
+  check::require(branch_count.min <= branch_count.max, "ForestSpec.branch_count.min",
+                 "must be <= branch_count.max (" + check::number(branch_count.max) + ")", branch_count.min);
+  check::require(branch_count.max <= 1000, "ForestSpec.branch_count.max", "must be <= 1000", branch_count.max);
   check_positive_range("branch_length", branch_length);
   check_positive_range("branch_radius", branch_radius);
   check_unit_range("branch_taper", branch_taper);
@@ -80,10 +81,9 @@ void ForestSpec::validate() const {
 
   check_nonnegative("bush_density", bush_density);
   if (bush_density * length * width > kMaxExpectedCount)
-    fail("bush_density", bush_density, "expected bush count bush_density*length*width must be <= 1e6");
+    fail("bush_density", bush_density, "must keep the expected bush count bush_density*length*width <= 1e6");
   check_positive_range("bush_radius", bush_radius);
-  check_finite("bush_lift", bush_lift);
-  if (bush_lift < -1.0 || bush_lift > 1.0) fail("bush_lift", bush_lift, "must be in [-1, 1]");
+  check::in_range("ForestSpec.bush_lift", bush_lift, -1.0, 1.0);
 
   check_nonnegative("ground_roughness", ground_roughness);
   check_positive_range("ground_wavelength", ground_wavelength);
@@ -92,7 +92,7 @@ void ForestSpec::validate() const {
   check_nonnegative("clearing_radius", clearing_radius);
   check_nonnegative("flight_height", flight_height);
   check_positive("goal_distance", goal_distance);
-  if (goal_distance > length) fail("goal_distance", goal_distance, "must be <= length");
+  if (goal_distance > length) fail("goal_distance", goal_distance, "must be <= length (" + check::number(length) + ")");
 
   // What the scene costs, from the spec alone: refused before anything is built.
   const SceneCost c = cost();
@@ -103,7 +103,7 @@ void ForestSpec::validate() const {
                    std::to_string(static_cast<long long>(c.bushes)));
   if (c.ground_vertices > SceneCost::kMaxGroundVertices)
     too_costly("ground_cell", ground_cell, "ground vertices", c.ground_vertices, SceneCost::kMaxGroundVertices,
-               "rough ground over the area plus ground_margin at ground_cell " + std::to_string(ground_cell) + " m");
+               "rough ground over the area plus ground_margin at ground_cell " + check::number(ground_cell) + " m");
   if (c.bytes > SceneCost::kMaxBytes)
     too_costly("density", density, "bytes", c.bytes, SceneCost::kMaxBytes, "1500 per shape plus 48 per ground vertex");
 }

@@ -87,7 +87,7 @@ struct ForestSpec {
   double goal_distance = 30.0;        ///< goal x [m], in (0, length]
 
   /// Throws std::invalid_argument naming the first bad field and its value,
-  /// e.g. "ForestSpec.density is invalid: -1 (must be finite and >= 0)".
+  /// e.g. "ForestSpec.density must be finite and >= 0, got -1".
   /// Also refuses a scene whose cost() exceeds a SceneCost limit, naming
   /// what was asked for and the limit.
   void validate() const;

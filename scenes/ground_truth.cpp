@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 namespace {
 
@@ -35,7 +37,7 @@ void check_sphere(const Sphere& s, std::size_t k) {
 
 GroundTruth::GroundTruth(SceneGeometry geometry, double grid_cell) : geometry_(std::move(geometry)) {
   if (!(grid_cell > 0.0) || !std::isfinite(grid_cell))
-    throw std::invalid_argument("GroundTruth: grid_cell must be finite and > 0, got " + std::to_string(grid_cell));
+    throw std::invalid_argument("GroundTruth: grid_cell must be finite and > 0, got " + check::number(grid_cell));
   if (!geometry_.mesh.empty() || !geometry_.mesh.vertices.empty()) {
     for (Eigen::Vector3d& v : geometry_.mesh.vertices) v = v.cast<float>().cast<double>();
     mesh_ = MeshDistance(geometry_.mesh, "SceneGeometry.mesh");
@@ -147,9 +149,9 @@ std::optional<double> GroundTruth::first_contact(const PathFn& path, double t0, 
   if (!std::isfinite(t0) || !std::isfinite(t1) || !(t0 <= t1))
     throw std::invalid_argument("first_contact: need finite t0 <= t1");
   if (!(max_speed > 0.0) || !std::isfinite(max_speed))
-    throw std::invalid_argument("first_contact: max_speed must be finite and > 0, got " + std::to_string(max_speed));
+    throw std::invalid_argument("first_contact: max_speed must be finite and > 0, got " + check::number(max_speed));
   if (!(radius >= 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("first_contact: radius must be finite and >= 0, got " + std::to_string(radius));
+    throw std::invalid_argument("first_contact: radius must be finite and >= 0, got " + check::number(radius));
   double t = t0;
   for (;;) {
     const double d = clearance(path(t)) - radius;
@@ -167,7 +169,7 @@ std::optional<double> GroundTruth::first_contact_segment(const Eigen::Vector3d& 
   if (!(len > 0.0)) {  // a point (or NaN, which clearance rejects)
     if (!std::isfinite(len)) check_point(p0.allFinite() ? p1 : p0);
     if (!(radius >= 0.0) || !std::isfinite(radius))
-      throw std::invalid_argument("first_contact: radius must be finite and >= 0, got " + std::to_string(radius));
+      throw std::invalid_argument("first_contact: radius must be finite and >= 0, got " + check::number(radius));
     return clearance(p0) - radius < kContactTolerance ? std::optional<double>(0.0) : std::nullopt;
   }
   return first_contact([&](double s) -> Eigen::Vector3d { return p0 + s * (p1 - p0); }, 0.0, 1.0, len, radius);

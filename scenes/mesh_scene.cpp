@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 
@@ -13,9 +12,7 @@ namespace rappids {
 namespace {
 
 std::string point_text(const Eigen::Vector3d& v) {
-  std::ostringstream os;
-  os << '(' << v.x() << ", " << v.y() << ", " << v.z() << ')';
-  return os.str();
+  return "(" + check::number(v.x()) + ", " + check::number(v.y()) + ", " + check::number(v.z()) + ")";
 }
 
 void check_point(const std::string& field, const Eigen::Vector3d& p) {
@@ -25,14 +22,12 @@ void check_point(const std::string& field, const Eigen::Vector3d& p) {
 }  // namespace
 
 void MeshSceneSpec::validate() const {
-  if (path.empty()) throw std::invalid_argument("MeshSceneSpec.path must name a mesh file or directory, got \"\"");
+  if (path.empty()) check::fail_text("MeshSceneSpec.path", "must name a mesh file or directory", check::quoted(path));
   import.validate();
   check::in_range("MeshSceneSpec.ground_z", ground_z, -1e6, 1e6);
   check::in_range("MeshSceneSpec.area_margin", area_margin, 0.0, 1e4);
-  if (missions.empty()) throw std::invalid_argument("MeshSceneSpec.missions must hold at least one start/goal pair");
-  if (missions.size() > kMaxMissions)
-    throw std::invalid_argument("MeshSceneSpec.missions has " + std::to_string(missions.size()) +
-                                " entries, more than the limit " + std::to_string(kMaxMissions));
+  check::require(!missions.empty() && missions.size() <= kMaxMissions, "MeshSceneSpec.missions",
+                 "must hold 1 to " + check::number(kMaxMissions) + " start/goal pairs", missions.size());
   for (std::size_t i = 0; i < missions.size(); ++i) {
     const std::string m = check::indexed("MeshSceneSpec.missions", i);
     check_point(m + ".start", missions[i].start);
@@ -44,7 +39,7 @@ void MeshSceneSpec::validate() const {
       check::fail(m + ".goal[2]", "must be above the ground (ground_z = " + check::number(ground_z) + ")",
                   missions[i].goal.z());
     if (!((missions[i].goal - missions[i].start).norm() > 0.0))
-      throw std::invalid_argument(m + ": start and goal are the same point " + point_text(missions[i].start));
+      check::fail_text(m + ".goal", "must differ from " + m + ".start", point_text(missions[i].goal));
   }
 }
 

@@ -1,5 +1,6 @@
 #include "scenes/obj_export.hpp"
 
+#include "scenes/check.hpp"
 #include "scenes/ground_extent.hpp"
 
 #include <algorithm>
@@ -32,13 +33,10 @@ void write_mesh(std::FILE* out, const TriangleMesh& m, std::uint64_t base) {
 }  // namespace
 
 void ObjOptions::validate() const {
-  auto bad = [](const char* f, double v) {
-    throw std::invalid_argument(std::string("ObjOptions.") + f + " is invalid: " + std::to_string(v));
-  };
-  if (cone_sides < 3 || cone_sides > 100000) bad("cone_sides", cone_sides);
-  if (sphere_slices < 3 || sphere_slices > 100000) bad("sphere_slices", sphere_slices);
-  if (sphere_stacks < 2 || sphere_stacks > 100000) bad("sphere_stacks", sphere_stacks);
-  if (!(flat_ground_margin >= 0.0) || !std::isfinite(flat_ground_margin)) bad("flat_ground_margin", flat_ground_margin);
+  check::in_range("ObjOptions.cone_sides", cone_sides, 3, 100000);
+  check::in_range("ObjOptions.sphere_slices", sphere_slices, 3, 100000);
+  check::in_range("ObjOptions.sphere_stacks", sphere_stacks, 2, 100000);
+  check::non_negative("ObjOptions.flat_ground_margin", flat_ground_margin);
 }
 
 void append_cone_mesh(const Cone& cone, int sides, TriangleMesh& mesh) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "scenes/check.hpp"
 #include "scenes/mesh_check.hpp"
 #include "scenes/png_io.hpp"
 
@@ -222,13 +223,10 @@ void RgbImage::set(int col, int row, Rgb c) {
 }
 
 void TopDownMapOptions::validate() const {
-  auto bad = [](const char* f, double v) {
-    throw std::invalid_argument(std::string("TopDownMapOptions.") + f + " is invalid: " + std::to_string(v));
-  };
-  if (!(pixels_per_metre > 0.0) || !std::isfinite(pixels_per_metre)) bad("pixels_per_metre", pixels_per_metre);
-  if (!(margin >= 0.0) || !std::isfinite(margin)) bad("margin", margin);
-  if (!(clearing_radius >= 0.0) || !std::isfinite(clearing_radius)) bad("clearing_radius", clearing_radius);
-  if (!(band_margin >= 0.0) || !std::isfinite(band_margin)) bad("band_margin", band_margin);
+  check::positive("TopDownMapOptions.pixels_per_metre", pixels_per_metre);
+  check::non_negative("TopDownMapOptions.margin", margin);
+  check::non_negative("TopDownMapOptions.clearing_radius", clearing_radius);
+  check::non_negative("TopDownMapOptions.band_margin", band_margin);
 }
 
 TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
@@ -238,9 +236,10 @@ TopDownMap top_down_map(const Forest& forest, const TopDownMapOptions& options,
   const Eigen::Vector2d hi = forest.mission.area_max.array() + options.margin;
   const double ppm = options.pixels_per_metre;
   const double w = std::ceil((hi.x() - lo.x()) * ppm), h = std::ceil((hi.y() - lo.y()) * ppm);
-  if (!(w >= 1.0 && h >= 1.0 && w * h <= 1e8))
-    throw std::invalid_argument("TopDownMapOptions.pixels_per_metre is invalid: " + std::to_string(ppm) +
-                                " (map would have " + std::to_string(w * h) + " pixels; need 1 to 1e8)");
+  check::require(w >= 1.0 && h >= 1.0 && w * h <= 1e8, "TopDownMapOptions.pixels_per_metre",
+                 "must give a map of 1 to 1e8 pixels (it would have " + check::number(w) + " x " + check::number(h) +
+                     ")",
+                 ppm);
   TopDownMap map;
   map.pixels_per_metre = ppm;
   map.top_left = Eigen::Vector2d(lo.x(), hi.y());

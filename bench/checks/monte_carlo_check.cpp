@@ -11,6 +11,7 @@
 
 #include "planners/planner.hpp"
 #include "planners/velocity_admissibility.hpp"
+#include "scenes/check.hpp"
 #include "scenes/depth_camera.hpp"
 #include "scenes/embree_device.hpp"
 #include "scenes/embree_scene.hpp"
@@ -21,10 +22,6 @@
 namespace rappids {
 
 namespace {
-
-[[noreturn]] void bad(const std::string& field, double value) {
-  throw std::invalid_argument(field + " is invalid: " + std::to_string(value));
-}
 
 // derive_seed tags, so that no two streams collide.
 constexpr std::uint64_t kTagSource[3] = {0x5359'4e54ULL /*synthetic*/, 0x464f'5245ULL /*forest*/,
@@ -62,19 +59,19 @@ CheckSceneSource check_scene_source_from_string(const std::string& name) {
 
 void ForestViewSpec::validate() const {
   (void)ForestSpec::preset(preset);  // throws for an unknown name
-  if (!(body_height > 0.0 && std::isfinite(body_height))) bad("ForestViewSpec.body_height", body_height);
-  if (!(std::isfinite(x_min))) bad("ForestViewSpec.x_min", x_min);
-  if (!(x_max > x_min && std::isfinite(x_max))) bad("ForestViewSpec.x_max", x_max);
-  if (!(y_half >= 0.0 && std::isfinite(y_half))) bad("ForestViewSpec.y_half", y_half);
-  if (!(min_clearance >= 0.0 && std::isfinite(min_clearance))) bad("ForestViewSpec.min_clearance", min_clearance);
+  check::positive("ForestViewSpec.body_height", body_height);
+  check::finite("ForestViewSpec.x_min", x_min);
+  check::greater("ForestViewSpec.x_max", x_max, x_min, "x_min");
+  check::non_negative("ForestViewSpec.y_half", y_half);
+  check::non_negative("ForestViewSpec.min_clearance", min_clearance);
 }
 
 void CheckTrajectoryDistribution::validate() const {
-  if (!(v_lateral >= 0.0 && std::isfinite(v_lateral))) bad("CheckTrajectoryDistribution.v_lateral", v_lateral);
-  if (!(v_forward_max >= 0.0 && std::isfinite(v_forward_max)))
-    bad("CheckTrajectoryDistribution.v_forward_max", v_forward_max);
-  if (!(a_lateral >= 0.0 && std::isfinite(a_lateral))) bad("CheckTrajectoryDistribution.a_lateral", a_lateral);
-  if (!(fov_margin >= 0.0 && fov_margin < 0.5)) bad("CheckTrajectoryDistribution.fov_margin", fov_margin);
+  check::non_negative("CheckTrajectoryDistribution.v_lateral", v_lateral);
+  check::non_negative("CheckTrajectoryDistribution.v_forward_max", v_forward_max);
+  check::non_negative("CheckTrajectoryDistribution.a_lateral", a_lateral);
+  check::require(fov_margin >= 0.0 && fov_margin < 0.5, "CheckTrajectoryDistribution.fov_margin", "must be in [0, 0.5)",
+                 fov_margin);
   endpoints.validate();
 }
 
@@ -102,21 +99,23 @@ void MonteCarloCheckConfig::validate() const {
   trajectories.validate();
   synthetic.validate();
   forest.validate();
-  if (!(scenes >= 1)) bad("MonteCarloCheckConfig.scenes", scenes);
-  if (!(timing_trajectories >= 1)) bad("MonteCarloCheckConfig.timing_trajectories", timing_trajectories);
-  if (!(timing_pyramid_time_s == -1.0 || (timing_pyramid_time_s > 0.0 && std::isfinite(timing_pyramid_time_s))))
-    bad("MonteCarloCheckConfig.timing_pyramid_time_s", timing_pyramid_time_s);
-  if (budgets_s.empty()) throw std::invalid_argument("MonteCarloCheckConfig.budgets_s is empty");
-  for (double b : budgets_s)
-    if (!(b > 0.0 && b <= 10.0)) bad("MonteCarloCheckConfig.budgets_s[]", b);
+  check::at_least("MonteCarloCheckConfig.scenes", scenes, 1);
+  check::at_least("MonteCarloCheckConfig.timing_trajectories", timing_trajectories, 1);
+  check::require(timing_pyramid_time_s == -1.0 || (timing_pyramid_time_s > 0.0 && std::isfinite(timing_pyramid_time_s)),
+                 "MonteCarloCheckConfig.timing_pyramid_time_s", "must be -1 (unlimited) or finite and > 0",
+                 timing_pyramid_time_s);
+  if (budgets_s.empty()) check::fail_text("MonteCarloCheckConfig.budgets_s", "must not be empty", "[]");
+  for (std::size_t i = 0; i < budgets_s.size(); ++i)
+    check::require(budgets_s[i] > 0.0 && budgets_s[i] <= 10.0, check::indexed("MonteCarloCheckConfig.budgets_s", i),
+                   "must be in (0, 10] [s]", budgets_s[i]);
   input_limits.validate();
-  if (max_pyramids.empty()) throw std::invalid_argument("MonteCarloCheckConfig.max_pyramids is empty");
-  for (int c : max_pyramids)
-    if (!(c == -1 || c > 0)) bad("MonteCarloCheckConfig.max_pyramids[]", c);
-  if (!(conservativeness_trajectories >= 1))
-    bad("MonteCarloCheckConfig.conservativeness_trajectories", conservativeness_trajectories);
-  if (!(brute_force_spacing > 0.0 && brute_force_spacing <= 0.1))
-    bad("MonteCarloCheckConfig.brute_force_spacing", brute_force_spacing);
+  if (max_pyramids.empty()) check::fail_text("MonteCarloCheckConfig.max_pyramids", "must not be empty", "[]");
+  for (std::size_t i = 0; i < max_pyramids.size(); ++i)
+    check::require(max_pyramids[i] == -1 || max_pyramids[i] > 0, check::indexed("MonteCarloCheckConfig.max_pyramids", i),
+                   "must be -1 (unlimited) or > 0", max_pyramids[i]);
+  check::at_least("MonteCarloCheckConfig.conservativeness_trajectories", conservativeness_trajectories, 1);
+  check::require(brute_force_spacing > 0.0 && brute_force_spacing <= 0.1, "MonteCarloCheckConfig.brute_force_spacing",
+                 "must be in (0, 0.1]", brute_force_spacing);
 }
 
 MonteCarloCheckConfig far_check_config(const std::string& setting, int scenes, int trajectories) {

@@ -4,11 +4,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 CertificateRecorder::CertificateRecorder(double path_spacing_s) : spacing_s_(path_spacing_s) {
-  if (!(path_spacing_s > 0) || !std::isfinite(path_spacing_s))
-    throw std::invalid_argument("CertificateRecorder.path_spacing_s must be > 0, got " + std::to_string(path_spacing_s));
+  check::positive("CertificateRecorder.path_spacing_s", path_spacing_s);
 }
 
 void CertificateRecorder::on_frame(const FrameEvent& e) {

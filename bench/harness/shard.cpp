@@ -2,12 +2,13 @@
 
 #include <stdexcept>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 
 void ShardSpec::validate() const {
-  if (count < 1) throw std::invalid_argument("shard count N must be >= 1, got " + std::to_string(count));
-  if (index < 1 || index > count)
-    throw std::invalid_argument("shard index K must be in 1..N, got " + to_string());
+  check::at_least("ShardSpec.count", count, 1);  // N of K/N
+  check::in_range("ShardSpec.index", index, 1, count);  // K of K/N
 }
 
 ShardSpec ShardSpec::parse(const std::string& text) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "bench/harness/config_json.hpp"
+#include "scenes/check.hpp"
 #include "scenes/forest_generator.hpp"
 #include "scenes/forest_spec_json.hpp"
 #include "scenes/random.hpp"
@@ -137,10 +138,12 @@ void Suite::validate(const StrategyRegistry& registry) const {
     const std::string ctx = where + ", scene set '" + s.name + "'";
     if (!is_valid_suite_name(s.name)) throw std::invalid_argument(ctx + ": invalid name");
     if (!names.insert(s.name).second) throw std::invalid_argument(ctx + ": duplicate name");
-    if (s.seeds == 0) throw std::invalid_argument(ctx + ": seeds must be >= 1");
-    if (s.episodes_per_scene == 0) throw std::invalid_argument(ctx + ": episodes_per_scene must be >= 1");
-    if (s.first_seed > std::numeric_limits<std::uint64_t>::max() - (s.seeds - 1))
-      throw std::invalid_argument(ctx + ": first_seed + seeds - 1 overflows 64 bits");
+    with_context(ctx, [&] {
+      check::at_least("SuiteSceneSet.seeds", s.seeds, 1);
+      check::at_least("SuiteSceneSet.episodes_per_scene", s.episodes_per_scene, 1);
+      check::require(s.first_seed <= std::numeric_limits<std::uint64_t>::max() - (s.seeds - 1),
+                     "SuiteSceneSet.first_seed", "must keep first_seed + seeds - 1 within 64 bits", s.first_seed);
+    });
     with_context(ctx, [&] { s.spec.validate(); });
     if (s.mesh) with_context(ctx, [&] { s.mesh->validate(); });
     with_context(ctx + " (base configuration)", [&] { s.base.validate(); });

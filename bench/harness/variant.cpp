@@ -4,6 +4,8 @@
 #include <functional>
 #include <stdexcept>
 
+#include "scenes/check.hpp"
+
 namespace rappids {
 namespace {
 
@@ -33,7 +35,7 @@ const std::vector<Change>& changes() {
 }  // namespace
 
 void VariantSpec::validate(const StrategyRegistry& registry) const {
-  if (name.empty()) throw std::invalid_argument("variant name must not be empty");
+  check::non_empty("VariantSpec.name", name);
   auto where = [&](const std::string& field) { return "variant '" + name + "': " + field; };
   try {
     registry.make_sampler(sampler, sampler_params);
@@ -45,8 +47,11 @@ void VariantSpec::validate(const StrategyRegistry& registry) const {
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(where("utility: ") + e.what());
   }
-  if (!(std::isfinite(v_max_mps) && v_max_mps > 0))
-    throw std::invalid_argument(where("v_max_mps must be > 0, got ") + std::to_string(v_max_mps));
+  try {
+    check::positive("VariantSpec.v_max_mps", v_max_mps);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where("") + e.what());
+  }
 }
 
 EpisodeConfig VariantSpec::apply(EpisodeConfig base) const {

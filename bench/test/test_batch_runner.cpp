@@ -65,6 +65,20 @@ TEST(ShardSpec, ParsesAndRejects) {
   }
 }
 
+TEST(ShardSpec, MessagesGiveFieldRequirementAndValue) {
+  auto message = [](const std::string& text) {
+    try {
+      (void)ShardSpec::parse(text);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  EXPECT_EQ(message("3/2"), "ShardSpec.index must be in [1, 2], got 3");
+  EXPECT_EQ(message("1/0"), "ShardSpec.count must be >= 1, got 0");
+  EXPECT_EQ(message("1/x"), "--shard expects K/N (e.g. 1/4), got '1/x'");
+}
+
 TEST(BatchRunner, OneAndTwoThreadsGiveTheSameRecords) {
   const auto a = temp_file("t1.jsonl"), b = temp_file("t2.jsonl");
   BatchOptions o;

@@ -4,12 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "scenes/check.hpp"
+
 namespace example {
 
 void GoalWindowParams::validate() const {
-  if (!(half_width > 0.0 && half_width <= 0.5))
-    throw std::invalid_argument("goal-window: half_width is invalid: " + std::to_string(half_width) +
-                                " (needs 0 < half_width <= 0.5)");
+  rappids::check::require(half_width > 0.0 && half_width <= 0.5, "GoalWindowParams.half_width", "must be in (0, 0.5]",
+                          half_width);
   ranges.validate();
 }
 

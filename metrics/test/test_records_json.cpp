@@ -275,6 +275,46 @@ TEST(Records, Validate) {
   EXPECT_THROW(f.validate(), std::invalid_argument);
 }
 
+// validate() reports through scenes/check.hpp: "<Struct>.<field>
+// <requirement>, got <value>", the value in its shortest form.
+TEST(Records, ValidateMessagesNameFieldRequirementAndShortestValue) {
+  auto message = [](const auto& r) {
+    try {
+      r.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  FrameRecord f = frame(0.0, true);
+  f.latency_cpu_s = -1e-3;
+  EXPECT_EQ(message(f), "FrameRecord.latency_cpu_s must be NaN or finite and >= 0, got -0.001");
+  f = frame(0.0, true);
+  f.status.in_collision += 1;
+  EXPECT_EQ(message(f), "FrameRecord.status total must be <= candidates_sampled (1000), got 1001");
+  f = frame(0.5, true);
+  f.timing = FrameTiming{0.25, 0.125, 0.375};
+  EXPECT_EQ(message(f), "FrameRecord.timing.effect_t_s must be >= t_s (0.5), got 0.375");
+  EpisodeRecord e = episode();
+  e.end = EpisodeEnd::kCollision;
+  e.time_to_goal_s = 12.25;
+  EXPECT_EQ(message(e), "EpisodeRecord.time_to_goal_s must be NaN when end = collision, got 12.25");
+  e = episode();
+  e.variant.clear();
+  EXPECT_EQ(message(e), "EpisodeRecord.variant must not be empty, got \"\"");
+  e = episode();
+  e.cause = EndCause::kStuck;
+  EXPECT_EQ(message(e), "EpisodeRecord.cause must be a cause of end = reached, got \"stuck\"");
+  CollisionEvidence c;
+  c.surface = "rock";
+  EXPECT_EQ(message(c), "CollisionEvidence.surface must be one of tree, bush, ground, mesh, got \"rock\"");
+  c.surface = "tree";
+  c.since_plan_s = -0.1;
+  EXPECT_EQ(message(c), "CollisionEvidence.since_plan_s must be NaN or >= 0, got -0.1");
+  EXPECT_EQ(message(TimeoutEvidence{0.0, 1.0, 0.5}), "TimeoutEvidence.window_s must be finite and > 0, got 0");
+  EXPECT_EQ(message(TimeoutEvidence{10.0, 1.0, 1.5}), "TimeoutEvidence.found_share must be NaN or in [0, 1], got 1.5");
+}
+
 TEST(Records, JsonLinesFile) {
   const auto path = std::filesystem::path(::testing::TempDir()) / "rappids_test_records.jsonl";
   std::vector<EpisodeRecord> eps;

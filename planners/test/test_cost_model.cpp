@@ -70,12 +70,23 @@ TEST(CostModel, ProfileValidationNamesTheField) {
               std::string::npos)
         << e.what();
   }
+  auto message = [](const PlatformProfile& profile) {
+    try {
+      profile.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  p = test_profile();
+  p[CostKind::kGrowPixel] = -0.25;
+  EXPECT_EQ(message(p), "PlatformProfile.seconds_per.grow_pixel must be finite and >= 0 [s], got -0.25");
   p = test_profile();
   p.name.clear();
-  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_EQ(message(p), "PlatformProfile.name must not be empty, got \"\"");
   p = test_profile();
   p.seconds_per.fill(0.0);
-  EXPECT_THROW(p.validate(), std::invalid_argument);
+  EXPECT_EQ(message(p), "PlatformProfile.seconds_per must hold a cost > 0 (profile '" + p.name + "'), got all 0");
   EXPECT_THROW(scaled_profile(test_profile(), 0.0, "x"), std::invalid_argument);
   PlannerConfig cfg;
   cfg.budget.max_model_time_s = 0.002;

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "planners/depth_room_sampler.hpp"
 #include "planners/collision_checker.hpp"
 #include "planners/planner.hpp"
+#include "scenes/check.hpp"
 
 namespace rappids {
 namespace {
@@ -155,6 +157,41 @@ TEST(DepthRoomSampler, ParametersAreValidatedByName) {
   ctx.intrinsics = &K;
   DepthRoomSampler s(DepthRoomParams{});
   EXPECT_THROW(s.begin_frame(ctx), std::invalid_argument);
+}
+
+// The parameters' validate() reports through scenes/check.hpp: "<Struct>.<field>
+// <requirement>, got <value>", the value in its shortest form.
+TEST(DepthRoomSampler, MessagesGiveFieldRequirementAndShortestValue) {
+  auto message = [](const auto& params) {
+    try {
+      params.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  DepthRoomParams p;
+  p.margin = 0.5;
+  EXPECT_EQ(message(p), "DepthRoomParams.margin must be in [0, 0.5), got 0.5");
+  p = DepthRoomParams{};
+  p.clearance = -0.25;
+  EXPECT_EQ(message(p), "DepthRoomParams.clearance must be finite and > 0, got -0.25");  // not -0.250000
+  p = DepthRoomParams{};
+  p.block = 0;
+  EXPECT_EQ(message(p), "DepthRoomParams.block must be >= 1, got 0");
+  EndpointRanges r;
+  r.d_max = 0.5 * r.d_min;
+  EXPECT_EQ(message(r), "EndpointRanges.d_max must be finite and >= d_min (" + check::number(r.d_min) + "), got " +
+                            check::number(0.5 * r.d_min));
+  r = EndpointRanges{};
+  r.T_min = 0.0;
+  EXPECT_EQ(message(r), "EndpointRanges.T_min must be finite and > 0, got 0");
+  try {
+    make_builtin_strategy_registry().make_sampler("depth-room", StrategyParams{{"block", 2.5}});
+    ADD_FAILURE() << "block 2.5 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("must be an integer, got 2.5"), std::string::npos) << e.what();
+  }
 }
 
 // The point of the heuristic: in a crowded image, more of its candidates are

@@ -460,5 +460,25 @@ TEST(DepthCamera, SpecValidationNamesTheField) {
   expect_field(s, "min_range");
 }
 
+TEST(DepthCamera, SpecMessagesGiveTheValueInItsShortestForm) {
+  auto message = [](const DepthCameraSpec& spec) {
+    try {
+      spec.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  DepthCameraSpec s;
+  s.intrinsics.max_range = 70.25;
+  EXPECT_EQ(message(s), "DepthCameraSpec.intrinsics.max_range must be <= 65.535 m (uint16 mm), got 70.25");
+  s = DepthCameraSpec{};
+  s.threads = 0;
+  EXPECT_EQ(message(s), "DepthCameraSpec.threads must be >= 1, got 0");
+  s = DepthCameraSpec{};
+  s.X_BC.linear() *= 2.0;
+  EXPECT_EQ(message(s), "DepthCameraSpec.X_BC must be a rigid transform (|R^T R - I| < 1e-9), got 3");
+}
+
 }  // namespace
 }  // namespace rappids

@@ -131,7 +131,7 @@ TEST(EmbreeScene, RejectsDegenerateShapesNamingThem) {
   expect_message(f, "cones[1]");
   f.geometry.cones[1] = Cone{};
   f.geometry.cones[2].rb = -0.1;
-  expect_message(f, "cones[2].rb");
+  expect_message(f, "SceneGeometry.cones[2].rb must be finite and > 0, got -0.1");  // shortest, not -0.100000
   f.geometry.cones[2] = Cone{};
   f.geometry.spheres.resize(1);
   f.geometry.spheres[0].radius = 0.0;
@@ -141,14 +141,17 @@ TEST(EmbreeScene, RejectsDegenerateShapesNamingThem) {
   f.geometry.ground.nx = 3;
   f.geometry.ground.ny = 3;
   f.geometry.ground.heights.assign(8, 0.0);
-  expect_message(f, "heights");
+  expect_message(f, "SceneGeometry.ground.heights must hold nx*ny = 9 values, got 8");
+  f.geometry.ground.heights.assign(9, 0.0);
+  f.geometry.ground.heights[4] = NAN;
+  expect_message(f, "SceneGeometry.ground.heights[4] must be finite, got nan");
   EmbreeSceneOptions opt;
   opt.kernel_isa = "neon";
   try {
     const EmbreeScene scene(SceneGeometry{}, device, opt);
     ADD_FAILURE() << "accepted kernel_isa neon";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("kernel_isa"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()), "EmbreeSceneOptions.kernel_isa must be one of auto, sse2, avx2, avx512, got \"neon\"");
   }
 }
 

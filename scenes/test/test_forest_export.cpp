@@ -323,5 +323,37 @@ TEST(TopDownMap, ColoursWhereTheShapesAre) {
   EXPECT_THROW(top_down_map(f, opt), std::invalid_argument);
 }
 
+TEST(ObjAndMapOptions, MessagesGiveFieldRequirementAndShortestValue) {
+  auto message = [](const auto& options) {
+    try {
+      options.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  ObjOptions obj;
+  obj.cone_sides = 200000;
+  EXPECT_EQ(message(obj), "ObjOptions.cone_sides must be in [3, 100000], got 200000");  // never "1e+05"
+  obj = ObjOptions{};
+  obj.flat_ground_margin = -0.5;
+  EXPECT_EQ(message(obj), "ObjOptions.flat_ground_margin must be finite and >= 0, got -0.5");
+  TopDownMapOptions map;
+  map.margin = -0.25;
+  EXPECT_EQ(message(map), "TopDownMapOptions.margin must be finite and >= 0, got -0.25");  // never "-0.250000"
+  map = TopDownMapOptions{};
+  map.pixels_per_metre = 1e6;
+  try {
+    top_down_map(Forest{}, map);
+    ADD_FAILURE() << "a 1e6 px/m map accepted";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("TopDownMapOptions.pixels_per_metre must give a map of 1 to 1e8 pixels (it would have ", 0),
+              0u)
+        << what;
+    EXPECT_NE(what.find("), got 1e+06"), std::string::npos) << what;
+  }
+}
+
 }  // namespace
 }  // namespace rappids

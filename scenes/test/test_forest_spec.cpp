@@ -84,7 +84,8 @@ TEST(ForestSpec, EachInvalidFieldIsNamed) {
       ADD_FAILURE() << "no exception for " << c.field;
     } catch (const std::invalid_argument& e) {
       const std::string msg = e.what();
-      EXPECT_NE(msg.find("ForestSpec." + c.field + " "), std::string::npos) << "field " << c.field << ": " << msg;
+      EXPECT_EQ(msg.rfind("ForestSpec." + c.field + " ", 0), 0u) << "field " << c.field << ": " << msg;
+      EXPECT_NE(msg.find(", got "), std::string::npos) << msg;  // scenes/check.hpp's format
     }
   }
 }
@@ -176,9 +177,12 @@ TEST(ForestSpec, SceneCostIsBoundedBeforeBuilding) {
   branches.branch_count = {1000, 1000};
   EXPECT_NEAR(branches.cost().shapes, 1e4 * 1001, 1e-6);
   std::string e = validation_error(branches);
-  EXPECT_NE(e.find("ForestSpec.density is invalid"), std::string::npos) << e;
-  EXPECT_NE(e.find("1e+07 shapes"), std::string::npos) << e;
-  EXPECT_NE(e.find("the limit is 1e+06"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("ForestSpec.density must keep the scene within the limit of 1e+06 shapes (it would hold about "
+                    "1e+07 shapes: ",
+                    0),
+            0u)
+      << e;
+  EXPECT_NE(e.find("), got 0.1"), std::string::npos) << e;
 
   ForestSpec trees;  // 1e6 trees of the default 0..6 branches took over 6 GB
   trees.length = 10000;
@@ -194,14 +198,30 @@ TEST(ForestSpec, SceneCostIsBoundedBeforeBuilding) {
   ground.density = 0.0;
   ground.ground_cell = 0.1;
   e = validation_error(ground);
-  EXPECT_NE(e.find("ForestSpec.ground_cell is invalid"), std::string::npos) << e;
+  EXPECT_EQ(e.rfind("ForestSpec.ground_cell must keep the scene within the limit of ", 0), 0u) << e;
   EXPECT_NE(e.find("ground vertices"), std::string::npos) << e;
+  EXPECT_NE(e.find("at ground_cell 0.1 m), got 0.1"), std::string::npos) << e;  // never "0.100000"
 
   // The shipped presets cost little.
   for (const auto& name : ForestSpec::preset_names()) {
     const SceneCost c = ForestSpec::preset(name).cost();
     EXPECT_LT(c.bytes, 0.01 * SceneCost::kMaxBytes) << name;
   }
+}
+
+TEST(ForestSpec, MessagesGiveTheValueInItsShortestForm) {
+  ForestSpec s;
+  s.density = -0.25;
+  EXPECT_EQ(validation_error(s), "ForestSpec.density must be finite and >= 0, got -0.25");
+  s = ForestSpec{};
+  s.trunk_radius = {0.3, 0.2};
+  EXPECT_EQ(validation_error(s), "ForestSpec.trunk_radius.min must be <= trunk_radius.max (0.2), got 0.3");
+  s = ForestSpec{};
+  s.branch_count = {0, 5000};
+  EXPECT_EQ(validation_error(s), "ForestSpec.branch_count.max must be <= 1000, got 5000");
+  s = ForestSpec{};
+  s.goal_distance = 50.0;
+  EXPECT_EQ(validation_error(s), "ForestSpec.goal_distance must be <= length (40), got 50");
 }
 
 }  // namespace

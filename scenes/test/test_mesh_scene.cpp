@@ -348,7 +348,13 @@ TEST(MeshScene, DirectoriesMissionsAndValidation) {
   EXPECT_NE(error_of([&] { bad.validate(); }).find("MeshSceneSpec.path must name"), std::string::npos);
   bad = spec;
   bad.missions.clear();
-  EXPECT_NE(error_of([&] { bad.validate(); }).find("at least one"), std::string::npos);
+  EXPECT_NE(error_of([&] { bad.validate(); }).find("MeshSceneSpec.missions must hold 1 to 10000 start/goal pairs, got 0"),
+            std::string::npos);
+  bad = spec;
+  bad.missions[1].goal = bad.missions[1].start = {0.5, -0.25, 2.0};
+  EXPECT_NE(error_of([&] { bad.validate(); })
+                .find("MeshSceneSpec.missions[1].goal must differ from MeshSceneSpec.missions[1].start, got (0.5, -0.25, 2)"),
+            std::string::npos);
   bad = spec;
   bad.path = (dir / "nothing").string();
   EXPECT_NE(error_of([&] { mesh_scene_files(bad); }).find("does not exist"), std::string::npos);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include "scenes/forest_generator.hpp"
 #include "scenes/forest_spec.hpp"
@@ -32,6 +33,26 @@ TEST(Mission, ValidateNamesTheBadField) {
   bad = m;
   bad.area_max.y() = bad.area_min.y();
   expect_invalid(bad, "Mission.area");
+}
+
+TEST(Mission, MessagesGiveFieldRequirementAndShortestValue) {
+  Mission bad;
+  bad.goal.z() = INFINITY;
+  std::string what;
+  try {
+    bad.validate();
+  } catch (const std::invalid_argument& e) {
+    what = e.what();
+  }
+  EXPECT_EQ(what, "Mission.goal[2] must be finite, got inf");
+  bad = Mission{};
+  bad.area_max.y() = -0.25;
+  try {
+    bad.validate();
+  } catch (const std::invalid_argument& e) {
+    what = e.what();
+  }
+  EXPECT_EQ(what, "Mission.area_max[1] must be finite and > area_min[1] (0), got -0.25");
 }
 
 TEST(Mission, AForestsMissionFollowsItsSpec) {

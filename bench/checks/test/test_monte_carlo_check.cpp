@@ -73,6 +73,34 @@ TEST(MonteCarloCheck, ConfigDefaultsAndValidation) {
   EXPECT_THROW(check_reference("speed"), std::invalid_argument);
 }
 
+// The specs' validate() reports through scenes/check.hpp: "<Struct>.<field>
+// <requirement>, got <value>", the value in its shortest form.
+TEST(MonteCarloCheck, MessagesGiveFieldRequirementAndShortestValue) {
+  auto message = [](const auto& config) {
+    try {
+      config.validate();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  MonteCarloCheckConfig c;
+  c.max_pyramids = {1, 0};
+  EXPECT_EQ(message(c), "MonteCarloCheckConfig.max_pyramids[1] must be -1 (unlimited) or > 0, got 0");
+  c = MonteCarloCheckConfig{};
+  c.brute_force_spacing = 0.25;
+  EXPECT_EQ(message(c), "MonteCarloCheckConfig.brute_force_spacing must be in (0, 0.1], got 0.25");
+  c = MonteCarloCheckConfig{};
+  c.scenes = 0;
+  EXPECT_EQ(message(c), "MonteCarloCheckConfig.scenes must be >= 1, got 0");
+  CheckTrajectoryDistribution t;
+  t.fov_margin = 0.75;
+  EXPECT_EQ(message(t), "CheckTrajectoryDistribution.fov_margin must be in [0, 0.5), got 0.75");  // not 0.750000
+  ForestViewSpec f;
+  f.y_half = -0.5;
+  EXPECT_EQ(message(f), "ForestViewSpec.y_half must be finite and >= 0, got -0.5");
+}
+
 TEST(MonteCarloCheck, ScenesAreDeterministic) {
   const MonteCarloCheckConfig c = small_config();
   for (CheckSceneSource s : {CheckSceneSource::kSynthetic, CheckSceneSource::kForest}) {

@@ -104,7 +104,7 @@ void EpisodeRecord::validate() const {
     try {
       frames[i].validate();
     } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(where + " (variant '" + variant + "', scene_set '" + scene_set +
+      throw std::invalid_argument("EpisodeRecord (variant '" + variant + "', scene_set '" + scene_set +
                                   "', seed " + std::to_string(scene_seed) + ", episode " +
                                   std::to_string(episode) + ") frames[" + std::to_string(i) +
                                   "]: " + e.what());

@@ -32,7 +32,14 @@ std::string number(T v) {
 }
 
 /// A string value as a message shows it: in double quotes ("\"avx3\"").
-inline std::string quoted(std::string_view s) { return "\"" + std::string(s) + "\""; }
+inline std::string quoted(std::string_view s) {
+  std::string out;  // appended (GCC 12's -Wrestrict misreads "\"" + std::string(s))
+  out.reserve(s.size() + 2);
+  out.push_back('"');
+  out.append(s);
+  out.push_back('"');
+  return out;
+}
 
 /// Throws std::invalid_argument("<field> <requirement>, got <value_text>"),
 /// `value_text` already written (number(), quoted(), "absent", ...).
@@ -98,7 +105,7 @@ void in_range(const std::string& field, T v, std::type_identity_t<T> lo, std::ty
 
 /// A name that must be given: "must not be empty, got \"\"".
 inline void non_empty(const std::string& field, const std::string& v) {
-  if (v.empty()) fail_text(field, "must not be empty", quoted(v));
+  if (v.empty()) fail_text(field, "must not be empty", check::quoted(v));
 }
 /// A string enum: "must be one of auto, sse2, got \"avx3\"".
 inline void one_of(const std::string& field, const std::string& v, std::initializer_list<std::string_view> allowed) {
@@ -107,7 +114,7 @@ inline void one_of(const std::string& field, const std::string& v, std::initiali
     if (v == a) return;
     list += (list.empty() ? "" : ", ") + std::string(a);
   }
-  fail_text(field, "must be one of " + list, quoted(v));
+  fail_text(field, "must be one of " + list, check::quoted(v));
 }
 
 }  // namespace rappids::check

@@ -12,7 +12,10 @@ namespace rappids {
 namespace {
 
 std::string point_text(const Eigen::Vector3d& v) {
-  return "(" + check::number(v.x()) + ", " + check::number(v.y()) + ", " + check::number(v.z()) + ")";
+  std::string out = "(";  // appended (GCC 12's -Wrestrict misreads "(" + std::string)
+  out.append(check::number(v.x())).append(", ").append(check::number(v.y())).append(", ");
+  out.append(check::number(v.z())).push_back(')');
+  return out;
 }
 
 void check_point(const std::string& field, const Eigen::Vector3d& p) {

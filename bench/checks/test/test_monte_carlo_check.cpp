@@ -84,15 +84,15 @@ TEST(MonteCarloCheck, MessagesGiveFieldRequirementAndShortestValue) {
     }
     return std::string("(accepted)");
   };
-  MonteCarloCheckConfig c;
-  c.max_pyramids = {1, 0};
-  EXPECT_EQ(message(c), "MonteCarloCheckConfig.max_pyramids[1] must be -1 (unlimited) or > 0, got 0");
-  c = MonteCarloCheckConfig{};
-  c.brute_force_spacing = 0.25;
-  EXPECT_EQ(message(c), "MonteCarloCheckConfig.brute_force_spacing must be in (0, 0.1], got 0.25");
-  c = MonteCarloCheckConfig{};
-  c.scenes = 0;
-  EXPECT_EQ(message(c), "MonteCarloCheckConfig.scenes must be >= 1, got 0");
+  MonteCarloCheckConfig pyramids;
+  pyramids.max_pyramids = {1, 0};
+  EXPECT_EQ(message(pyramids), "MonteCarloCheckConfig.max_pyramids[1] must be -1 (unlimited) or > 0, got 0");
+  MonteCarloCheckConfig spacing;
+  spacing.brute_force_spacing = 0.25;
+  EXPECT_EQ(message(spacing), "MonteCarloCheckConfig.brute_force_spacing must be in (0, 0.1], got 0.25");
+  MonteCarloCheckConfig scenes;
+  scenes.scenes = 0;
+  EXPECT_EQ(message(scenes), "MonteCarloCheckConfig.scenes must be >= 1, got 0");
   CheckTrajectoryDistribution t;
   t.fov_margin = 0.75;
   EXPECT_EQ(message(t), "CheckTrajectoryDistribution.fov_margin must be in [0, 0.5), got 0.75");  // not 0.750000

@@ -20,6 +20,7 @@
 #define RAPPIDS_HAVE_X86_CLONES 0
 #endif
 
+#include "scenes/check.hpp"
 #include "scenes/embree_internal.hpp"
 #include "scenes/ray_frustum.hpp"
 
@@ -99,12 +100,9 @@ std::string resolve_isa(const std::string& requested) {
     for (const char* isa : {"avx512", "avx2", "sse2"})
       if (isa_supported(isa)) return isa;
   }
-  if (requested != "sse2" && requested != "avx2" && requested != "avx512")
-    throw std::invalid_argument("EmbreeSceneOptions.kernel_isa is invalid: \"" + requested +
-                                "\" (valid: auto, sse2, avx2, avx512)");
+  check::one_of("EmbreeSceneOptions.kernel_isa", requested, {"auto", "sse2", "avx2", "avx512"});
   if (!isa_supported(requested))
-    throw std::invalid_argument("EmbreeSceneOptions.kernel_isa is invalid: \"" + requested +
-                                "\" is not supported by this CPU");
+    check::fail_text("EmbreeSceneOptions.kernel_isa", "must be supported by this CPU", check::quoted(requested));
   return requested;
 }
 

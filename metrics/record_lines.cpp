@@ -101,20 +101,44 @@ void require_keys(const fs::path& path, const RecordLinesOptions& options, const
 
 }  // namespace
 
-void for_each_record_line(const fs::path& path, const RecordLinesOptions& options,
-                          const std::function<void(json&& record, std::size_t line)>& on_record) {
-  std::set<std::string> found;  // with keys: the keys already given
+namespace {
+
+// Every complete line, blank ones included (they count), then the torn-line
+// repair; false if the file is missing (and that is allowed).
+bool for_each_line(const fs::path& path, const RecordLinesOptions& options,
+                   const std::function<void(std::string_view line, std::size_t line_no)>& take) {
   std::error_code ec;
   if (!fs::exists(path, ec) && !ec) {
     if (options.missing == MissingRecordFile::kError)
       throw std::runtime_error("cannot read '" + path.string() + "': no such file");
-    require_keys(path, options, found);
-    return;
+    return false;
   }
   ChunkReader in(path);
   std::size_t line_no = 0;
-  const auto take = [&](std::string_view line) {
-    ++line_no;
+  std::vector<char> chunk(1u << 16);
+  std::string pending;          // the bytes after the last '\n' so far
+  std::uintmax_t complete = 0;  // the bytes of the complete lines so far
+  while (const std::size_t got = in.read(chunk.data(), chunk.size())) {
+    const std::size_t scanned = pending.size();  // holds no '\n'
+    pending.append(chunk.data(), got);
+    std::size_t begin = 0;
+    for (std::size_t end = scanned; (end = pending.find('\n', end)) != std::string::npos; begin = ++end)
+      take(std::string_view(pending).substr(begin, end - begin), ++line_no);
+    complete += begin;
+    pending.erase(0, begin);
+  }
+  const bool compressed = in.compressed();
+  in.close();
+  if (!pending.empty() && options.repair && !compressed) fs::resize_file(path, complete);  // a torn last line
+  return true;
+}
+
+}  // namespace
+
+void for_each_record_line(const fs::path& path, const RecordLinesOptions& options,
+                          const std::function<void(json&& record, std::size_t line)>& on_record) {
+  std::set<std::string> found;  // with keys: the keys already given
+  const auto take = [&](std::string_view line, std::size_t line_no) {
     if (!options.keys) {
       if (!blank(line)) on_record(parse_record(line, path, line_no), line_no);
       return;
@@ -131,22 +155,17 @@ void for_each_record_line(const fs::path& path, const RecordLinesOptions& option
     found.insert(key);
     on_record(std::move(r), line_no);
   };
-  std::vector<char> chunk(1u << 16);
-  std::string pending;          // the bytes after the last '\n' so far
-  std::uintmax_t complete = 0;  // the bytes of the complete lines so far
-  while (const std::size_t got = in.read(chunk.data(), chunk.size())) {
-    const std::size_t scanned = pending.size();  // holds no '\n'
-    pending.append(chunk.data(), got);
-    std::size_t begin = 0;
-    for (std::size_t end = scanned; (end = pending.find('\n', end)) != std::string::npos; begin = ++end)
-      take(std::string_view(pending).substr(begin, end - begin));
-    complete += begin;
-    pending.erase(0, begin);
-  }
-  const bool compressed = in.compressed();
-  in.close();
-  if (!pending.empty() && options.repair && !compressed) fs::resize_file(path, complete);  // a torn last line
+  for_each_line(path, options, take);
   require_keys(path, options, found);
+}
+
+void for_each_record_text(const fs::path& path, const RecordLinesOptions& options,
+                          const std::function<void(std::string_view text, std::string_view key, std::size_t line)>&
+                              on_line) {
+  if (options.keys) throw std::invalid_argument("for_each_record_text: RecordLinesOptions.keys must be unset");
+  for_each_line(path, options, [&](std::string_view line, std::size_t line_no) {
+    if (!blank(line)) on_line(line, line_key(line), line_no);
+  });
 }
 
 std::vector<json> read_record_lines(const fs::path& path, const RecordLinesOptions& options) {

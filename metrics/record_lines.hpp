@@ -24,6 +24,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -57,6 +58,17 @@ struct RecordLinesOptions {
 /// thrown by `on_record` passes through unchanged.
 void for_each_record_line(const std::filesystem::path& path, const RecordLinesOptions& options,
                           const std::function<void(nlohmann::json&& record, std::size_t line)>& on_record);
+
+/// The complete, non-blank lines of a file as text, without parsing them:
+/// `on_line(text, key, line)` with the line's bytes (no newline), its "key"
+/// found by text as above (empty if it has none) and its 1-based number, in
+/// file order. Plain or gzip, missing file, torn last line and `repair` as
+/// for for_each_record_line; `options.keys` must be unset
+/// (std::invalid_argument). What a caller does to copy or sort records
+/// without a parse (the canonical order, jsonl_file.hpp).
+void for_each_record_text(const std::filesystem::path& path, const RecordLinesOptions& options,
+                          const std::function<void(std::string_view text, std::string_view key, std::size_t line)>&
+                              on_line);
 
 /// The records of a file in file order (see for_each_record_line).
 std::vector<nlohmann::json> read_record_lines(const std::filesystem::path& path,

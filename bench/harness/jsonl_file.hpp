@@ -42,4 +42,11 @@ class JsonlAppender {
 void write_jsonl_atomic(const std::filesystem::path& path, const std::vector<nlohmann::json>& records,
                         const WriteFunction& write = {});
 
+/// Rewrites the record file `path` atomically in the canonical order, by
+/// key, each line's bytes as they are (no parse and re-dump: the main job's
+/// 660 MB of records are copied, not re-encoded). Every line must have a
+/// key, and keys must be unique: otherwise std::runtime_error naming the
+/// file and line, and the file is left as it was.
+void sort_jsonl_by_key(const std::filesystem::path& path, const WriteFunction& write = {});
+
 }  // namespace rappids

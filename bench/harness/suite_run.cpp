@@ -59,13 +59,6 @@ std::string build_difference(const nlohmann::json& recorded, const nlohmann::jso
   return out;
 }
 
-std::vector<nlohmann::json> sorted_by_key(std::vector<nlohmann::json> records) {
-  std::sort(records.begin(), records.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
-    return a.at("key").get<std::string>() < b.at("key").get<std::string>();
-  });
-  return records;
-}
-
 }  // namespace
 
 nlohmann::json deterministic_view(nlohmann::json record) {
@@ -169,7 +162,7 @@ BatchStats run_suite(const Suite& suite, const StrategyRegistry& registry, const
   write_text_file_atomic(run_json.string(), run.dump(2) + "\n");
 
   // The shard is complete: make the file canonical (sorted by key) and report.
-  write_jsonl_atomic(batch.out_file, sorted_by_key(read_record_lines(batch.out_file)));
+  sort_jsonl_by_key(batch.out_file);
   write_run_reports(options.out_dir);
   return stats;
 }

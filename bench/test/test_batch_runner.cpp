@@ -13,6 +13,10 @@
 #include <memory>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
+#include <utility>
+#include <vector>
 #include <set>
 #include <stdexcept>
 
@@ -327,6 +331,53 @@ TEST(BatchRunner, RejectsDuplicateKeys) {
   o.progress = false;
   o.out_file = temp_file("dup.jsonl");
   EXPECT_THROW(run_batch(w, o), std::invalid_argument);
+}
+
+TEST(JsonlFile, TheCanonicalSortCopiesEachRecordsBytesInKeyOrder) {
+  // Against the old way (parse every record, sort, re-dump): the same bytes.
+  std::vector<nlohmann::json> records;
+  for (int i = 0; i < 40; ++i) {
+    std::string key = "k";
+    key += std::to_string((i * 17) % 40);  // (not "k" + ...: GCC 12's false -Wrestrict)
+    nlohmann::json r = {{"key", key}, {"x", 0.1 * i}, {"frames", nlohmann::json::array()}};
+    for (int f = 0; f < i % 5; ++f) r["frames"].push_back({{"t_s", f / 30.0}, {"s", "a\"b"}});
+    records.push_back(r);
+  }
+  const auto p = temp_file("sort.jsonl");
+  write_jsonl_atomic(p, records);
+  {
+    std::ofstream torn(p, std::ios::app);
+    torn << "{\"key\":\"k99\"";  // a torn last line: dropped, as the reader drops it
+  }
+  sort_jsonl_by_key(p);
+  std::vector<nlohmann::json> sorted = records;
+  std::sort(sorted.begin(), sorted.end(), [](const nlohmann::json& a, const nlohmann::json& b) {
+    return a.at("key").get<std::string>() < b.at("key").get<std::string>();
+  });
+  const auto expected = temp_file("sort_expected.jsonl");
+  write_jsonl_atomic(expected, sorted);
+  std::ifstream a(p), b(expected);
+  const std::string got((std::istreambuf_iterator<char>(a)), {}), want((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_EQ(got, want);
+  EXPECT_EQ(read_record_lines(p), sorted);
+}
+
+TEST(JsonlFile, TheCanonicalSortRefusesARecordWithoutAKeyOrAKeyTwiceAndLeavesTheFile) {
+  const auto p = temp_file("sort_bad.jsonl");
+  for (const auto& [text, message] :
+       std::vector<std::pair<std::string, std::string>>{{"{\"key\":\"b\"}\n{\"x\":1}\n", ":2: a record without a key"},
+                                                        {"{\"key\":\"b\"}\n{\"key\":\"a\"}\n{\"key\":\"b\"}\n",
+                                                         ":3: key 'b' again (first at line 1)"}}) {
+    std::ofstream(p, std::ios::trunc) << text;
+    try {
+      sort_jsonl_by_key(p);
+      ADD_FAILURE() << "no error for " << text;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()), p.string() + message);
+    }
+    std::ifstream in(p);
+    EXPECT_EQ(std::string((std::istreambuf_iterator<char>(in)), {}), text);
+  }
 }
 
 }  // namespace

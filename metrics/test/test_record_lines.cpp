@@ -224,5 +224,32 @@ TEST(RecordLines, ThePaperRecordsReadAsAWholeFileParseReadsThem) {
   fs::remove(plain);
 }
 
+TEST(RecordLines, TheTextReaderGivesEachLinesBytesAndKeyWithoutAParse) {
+  // A line that is not JSON at all still comes through: nothing is parsed.
+  const std::string text = "{\"a\":1,\"key\":\"k1\"}\n\n  \nnot json\n{\"key\":\"k2\",\"v\":\"x\\\"y\"}\n{\"torn";
+  for (const fs::path& p : {write_plain("text.jsonl", text), write_gzip("text.jsonl.gz", text)}) {
+    std::vector<std::string> texts, keys;
+    std::vector<std::size_t> numbers;
+    for_each_record_text(p, {}, [&](std::string_view t, std::string_view k, std::size_t n) {
+      texts.emplace_back(t);
+      keys.emplace_back(k);
+      numbers.push_back(n);
+    });
+    EXPECT_EQ(texts, (std::vector<std::string>{"{\"a\":1,\"key\":\"k1\"}", "not json", "{\"key\":\"k2\",\"v\":\"x\\\"y\"}"}));
+    EXPECT_EQ(keys, (std::vector<std::string>{"k1", "", "k2"}));
+    EXPECT_EQ(numbers, (std::vector<std::size_t>{1, 4, 5}));
+    fs::remove(p);
+  }
+  RecordLinesOptions filtered;
+  filtered.keys = std::set<std::string>{"k1"};
+  EXPECT_THROW(for_each_record_text(temp_path("none"), filtered, [](std::string_view, std::string_view, std::size_t) {}),
+               std::invalid_argument);
+  RecordLinesOptions missing_ok;
+  missing_ok.missing = MissingRecordFile::kEmpty;
+  std::size_t calls = 0;
+  for_each_record_text(temp_path("none"), missing_ok, [&](std::string_view, std::string_view, std::size_t) { ++calls; });
+  EXPECT_EQ(calls, 0u);
+}
+
 }  // namespace
 }  // namespace rappids

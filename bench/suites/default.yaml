@@ -14,9 +14,10 @@
 # 19.3 s) in results/paper; 1 % of its successes came later, at most 4 of 96
 # in any of these cells, while a timeout costs its full limit in CPU (a third
 # of all episodes time out), so 30 s would make those half as dear again.
-# 6 variants x 3 densities x 96 seeds = 1728 episodes; measured 538 s on two
-# idle cores with the planner latency modelled (2026-12-23; 687 s before it
-# was). Format: bench/harness/suite.hpp.
+# 6 variants x 3 densities x 96 seeds = 1728 episodes; measured 626 s on two
+# cores with the planner latency modelled (2026-12-24; 538 s on 2026-12-23's
+# machine for the same CPU time, 687 s before the latency was modelled).
+# Format: bench/harness/suite.hpp.
 suite: default
 description: "rappids vs paper and four paper-minus-one ablations; densities 0.05/0.1/0.2; 96 seeds; 30 m goal; 320x240 stereo noise; 20 s limit"
 seed: 1

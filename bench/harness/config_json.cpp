@@ -1,5 +1,6 @@
 #include "bench/harness/config_json.hpp"
 
+#include "bench/harness/config_fields.hpp"
 #include "bench/harness/platform_profile_json.hpp"
 
 namespace rappids {
@@ -75,21 +76,9 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"noise", n.kind == DepthNoise::Kind::kOff ? "off" : "stereo"},
         {"sigma_disparity_px", n.sigma_disparity_px},
         {"baseline_m", n.baseline_m},
-        {"dropout_probability", n.dropout_probability}}},
-      {"settings",
-       {{"time_limit_s", s.time_limit_s},
-        {"camera_rate_hz", s.camera_rate_hz},
-        {"camera_latency_s", s.camera_latency_s},
-        {"control_rate_hz", s.control_rate_hz},
-        {"physical_radius_m", s.physical_radius_m},
-        {"stop_planning_radius_m", s.stop_planning_radius_m},
-        {"goal_tolerance_m", s.goal_tolerance_m},
-        {"goal_speed_mps", s.goal_speed_mps},
-        {"min_tail_time_s", s.min_tail_time_s},
-        {"bounds_margin_m", s.bounds_margin_m},
-        {"record_frames", s.record_frames}}}};
+        {"dropout_probability", n.dropout_probability}}}};
+  write_fields(j["settings"], s);
   // Written only when used, so that existing suites' provenance stays as it was.
-  if (s.planner_latency != PlannerLatencyMode::kNone) j["settings"]["planner_latency"] = to_string(s.planner_latency);
   if (p.budget.max_model_time_s != -1.0) j["planner"]["budget"]["max_model_time_s"] = p.budget.max_model_time_s;
   if (p.platform) j["planner"]["platform"] = to_json(*p.platform);
   return j;

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "bench/harness/config_fields.hpp"
 #include "bench/harness/platform_profile_json.hpp"
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_sweep.hpp"
@@ -144,32 +145,15 @@ struct GoalDistance {
 };
 
 void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<GoalDistance>& goal) {
-  const YamlMap m(section, {"time_limit_s", "goal_distance", "camera_rate_hz", "control_rate_hz", "camera_latency_s",
-                            "physical_radius_m", "stop_planning_radius_m", "goal_tolerance_m", "goal_speed_mps",
-                            "min_tail_time_s", "bounds_margin_m", "record_frames", "camera", "battery",
-                            "planner_latency"});
+  const YamlMap m(section, joined_keys({fields::suite_keys<EpisodeSettings>(), {"goal_distance", "camera", "battery"}}));
   EpisodeSettings& s = c.settings;
-  read_number(
-      m, "time_limit_s", s.time_limit_s, [](double x) { return positive(x) && x <= EpisodeSettings::kMaxTimeLimitS; },
-      "must be in (0, 3600] [s]");
+  read_fields(m, s);
   if (const Opt v = m.get("goal_distance")) goal = GoalDistance{number(*v, positive, "must be finite and > 0 [m]"), *v};
-  const Opt camera_rate = read_number(m, "camera_rate_hz", s.camera_rate_hz, positive, "must be finite and > 0 [Hz]");
-  const Opt control_rate = read_number(
-      m, "control_rate_hz", s.control_rate_hz, [](double x) { return x > 0 && x <= 1000; }, "must be in (0, 1000] [Hz]");
+  const Opt camera_rate = m.get("camera_rate_hz"), control_rate = m.get("control_rate_hz");
   if ((camera_rate || control_rate) && !(s.camera_rate_hz <= s.control_rate_hz))
     blame(camera_rate, control_rate).fail("camera_rate_hz must be <= control_rate_hz (" +
                                           format_number(s.control_rate_hz) + ")");
   if (control_rate) c.vehicle.control_dt_s = 1.0 / s.control_rate_hz;
-  read_number(
-      m, "camera_latency_s", s.camera_latency_s, [](double x) { return x >= 0 && x < 1; }, "must be in [0, 1) [s]");
-  read_number(m, "physical_radius_m", s.physical_radius_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "stop_planning_radius_m", s.stop_planning_radius_m, non_negative, "must be finite and >= 0 [m]");
-  read_number(m, "goal_tolerance_m", s.goal_tolerance_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "goal_speed_mps", s.goal_speed_mps, positive, "must be finite and > 0 [m/s]");
-  read_number(m, "min_tail_time_s", s.min_tail_time_s, non_negative, "must be finite and >= 0 [s]");
-  read_number(m, "bounds_margin_m", s.bounds_margin_m, positive, "must be finite and > 0 [m]");
-  if (const Opt v = m.get("record_frames")) s.record_frames = v->as_bool();
-  if (const Opt v = m.get("planner_latency")) s.planner_latency = parse_enum(*v, planner_latency_mode_from_string);
   if (const Opt v = m.get("camera")) parse_camera(*v, c.camera);
   if (const Opt v = m.get("battery")) parse_battery(*v, c.vehicle.battery);
 }

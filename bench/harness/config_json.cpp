@@ -56,10 +56,6 @@ nlohmann::json to_json(const EpisodeConfig& c) {
        {{"mass_kg", c.vehicle.vehicle.mass_kg},
         {"acceleration_source", to_string(c.vehicle.acceleration_source)},
         {"thrust_adaptation", to_string(c.vehicle.adaptation.mode)},
-        {"battery_capacity_Ah", c.vehicle.battery.capacity_Ah},
-        {"battery_initial_soc", c.vehicle.battery.initial_soc},
-        {"battery_internal_resistance_ohm", c.vehicle.battery.internal_resistance_ohm},
-        {"battery_auxiliary_power_W", c.vehicle.battery.auxiliary_power_W},
         {"physics_dt_s", c.vehicle.physics_dt_s},
         {"control_dt_s", c.vehicle.control_dt_s}}},
       {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
@@ -77,6 +73,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"sigma_disparity_px", n.sigma_disparity_px},
         {"baseline_m", n.baseline_m},
         {"dropout_probability", n.dropout_probability}}}};
+  write_fields(j["vehicle"], c.vehicle.battery, "battery_");
   write_fields(j["settings"], s);
   // Written only when used, so that existing suites' provenance stays as it was.
   if (p.budget.max_model_time_s != -1.0) j["planner"]["budget"]["max_model_time_s"] = p.budget.max_model_time_s;

@@ -130,12 +130,7 @@ void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
 }
 
 void parse_battery(const YamlValue& section, BatteryParams& b) {
-  const YamlMap m(section, {"capacity_Ah", "initial_soc", "internal_resistance_ohm", "auxiliary_power_W"});
-  read_number(m, "capacity_Ah", b.capacity_Ah, positive, "must be finite and > 0 [A h]");
-  read_number(
-      m, "initial_soc", b.initial_soc, [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
-  read_number(m, "internal_resistance_ohm", b.internal_resistance_ohm, non_negative, "must be finite and >= 0 [ohm]");
-  read_number(m, "auxiliary_power_W", b.auxiliary_power_W, non_negative, "must be finite and >= 0 [W]");
+  read_fields(YamlMap(section, fields::suite_keys<BatteryParams>()), b);
 }
 
 /// A goal distance and where it was given.

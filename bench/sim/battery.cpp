@@ -5,10 +5,12 @@
 #include <string>
 
 #include "scenes/check.hpp"
+#include "scenes/fields.hpp"
 
 namespace rappids {
 
 void BatteryParams::validate() const {
+  fields::validate(*this, "BatteryParams");
   using namespace check;
   if (ocv_soc.size() < 2) fail("BatteryParams.ocv_soc", "needs >= 2 points; size", static_cast<double>(ocv_soc.size()));
   if (ocv_volts.size() != ocv_soc.size())
@@ -23,10 +25,6 @@ void BatteryParams::validate() const {
     if (i > 0 && !(ocv_volts[i] >= ocv_volts[i - 1]))
       fail(indexed("BatteryParams.ocv_volts", i), "must be non-decreasing", ocv_volts[i]);
   }
-  non_negative("BatteryParams.internal_resistance_ohm", internal_resistance_ohm);
-  positive("BatteryParams.capacity_Ah", capacity_Ah);
-  in_range("BatteryParams.initial_soc", initial_soc, 0.0, 1.0);
-  non_negative("BatteryParams.auxiliary_power_W", auxiliary_power_W);
 }
 
 double BatteryParams::open_circuit_voltage(double soc) const {

@@ -11,7 +11,10 @@
 // At hover (~360 W, ~23 A) the load sag is ~0.46 V and 5 Ah last ~12 min; a
 // 60 s hover then sags only ~0.3 V. To show a clear sag in short tests
 // lower `capacity_Ah` (e.g. 1 Ah: ~1.3 V of OCV drop in 60 s of hover).
+#include <array>
 #include <vector>
+
+#include "scenes/fields.hpp"
 
 namespace rappids {
 
@@ -25,6 +28,21 @@ struct BatteryParams {
   double initial_soc = 1.0;               ///< SoC at the start [-]
   double auxiliary_power_W = 20.0;        ///< avionics load on top of the motors [W]
 
+  /// What each scalar must be: the one list validate(), the suite parser
+  /// (`episode.battery`) and run.json (`vehicle.battery_*`) use
+  /// (scenes/fields.hpp). The OCV table is checked in validate().
+  static constexpr auto field_table() {
+    using B = BatteryParams;
+    using namespace fields;
+    return std::array{
+        number("capacity_Ah", &B::capacity_Ah, positive(), "A h"),
+        number("initial_soc", &B::initial_soc, open_closed(0, 1)),
+        number("internal_resistance_ohm", &B::internal_resistance_ohm, non_negative(), "ohm"),
+        number("auxiliary_power_W", &B::auxiliary_power_W, non_negative(), "W"),
+    };
+  }
+  /// The table's requirements, then the OCV table's (sizes, 0 and 1 at the
+  /// ends, increasing SoC, non-decreasing volts).
   void validate() const;
   /// Piecewise-linear OCV at a SoC (clamped to [0, 1]) [V].
   double open_circuit_voltage(double soc) const;

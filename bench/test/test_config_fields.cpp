@@ -40,6 +40,14 @@ struct Where<EpisodeSettings> {
   static const EpisodeSettings& in(const EpisodeConfig& c) { return c.settings; }
 };
 
+template <>
+struct Where<BatteryParams> {
+  static constexpr const char* kName = "BatteryParams";
+  static constexpr const char* kSection = "episode.battery";
+  static std::vector<std::string> section_keys() { return fields::suite_keys<BatteryParams>(); }
+  static const BatteryParams& in(const EpisodeConfig& c) { return c.vehicle.battery; }
+};
+
 // --- values from the rules ----------------------------------------------------
 
 /// A value the rule rejects: past an end, or a sign it forbids, or NaN.
@@ -136,7 +144,7 @@ std::string error_of(const T& t) {
 
 template <class T>
 class ConfigFields : public ::testing::Test {};
-using Structs = ::testing::Types<EpisodeSettings>;
+using Structs = ::testing::Types<EpisodeSettings, BatteryParams>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

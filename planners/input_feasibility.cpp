@@ -9,11 +9,8 @@
 namespace rappids {
 
 void InputLimits::validate() const {
-  check::non_negative("InputLimits.f_min", f_min);
+  fields::validate(*this, "InputLimits");
   check::greater("InputLimits.f_max", f_max, f_min, "f_min");
-  check::positive("InputLimits.w_max", w_max);
-  check::positive("InputLimits.min_section_time", min_section_time);
-  check::positive("InputLimits.max_tilt", max_tilt);
 }
 
 const char* to_string(InputFeasibility r) {

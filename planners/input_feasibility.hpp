@@ -7,9 +7,12 @@
 // trajectory asking for more cannot be tracked: without this limit the
 // planner certified trajectories asking for 75-85 deg of tilt at 1-2 m/s^2
 // of vertical thrust, and tracking them flipped the vehicle (issue 10).
+#include <array>
+
 #include <Eigen/Core>
 
 #include "planners/trajectory.hpp"
+#include "scenes/fields.hpp"
 
 namespace rappids {
 
@@ -22,8 +25,23 @@ struct InputLimits {
   /// disables the check. 0.5 rad (29 deg) stays 0.1 rad inside the
   /// controller's default tilt clamp (0.6 rad), leaving room for feedback.
   double max_tilt = 0.5;
-  /// Throws std::invalid_argument naming the field: needs 0 <= f_min < f_max,
-  /// w_max > 0, min_section_time > 0, max_tilt > 0, all finite.
+
+  /// What each field must be: the one list validate(), the suite parser
+  /// (`planner` section) and run.json (`planner.input_limits`) use
+  /// (scenes/fields.hpp).
+  static constexpr auto field_table() {
+    using L = InputLimits;
+    using namespace fields;
+    return std::array{
+        number("f_min", &L::f_min, non_negative(), "m/s^2"),
+        number("f_max", &L::f_max, positive(), "m/s^2"),
+        number("w_max", &L::w_max, positive(), "rad/s"),
+        number("min_section_time", &L::min_section_time, positive(), "s"),
+        number("max_tilt", &L::max_tilt, positive(), "rad"),
+    };
+  }
+  /// Throws std::invalid_argument naming the field: the table's
+  /// requirements, then f_max > f_min.
   void validate() const;
 };
 

@@ -37,12 +37,6 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"sampler_params", to_json(p.sampler_params)},
         {"utility", p.utility},
         {"utility_params", to_json(p.utility_params)},
-        {"input_limits",
-         {{"f_min", p.input_limits.f_min},
-          {"f_max", p.input_limits.f_max},
-          {"w_max", p.input_limits.w_max},
-          {"min_section_time", p.input_limits.min_section_time},
-          {"max_tilt", p.input_limits.max_tilt}}},
         {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}},
         {"collision",
          {{"planning_radius", cc.planning_radius},
@@ -73,6 +67,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"sigma_disparity_px", n.sigma_disparity_px},
         {"baseline_m", n.baseline_m},
         {"dropout_probability", n.dropout_probability}}}};
+  write_fields(j["planner"]["input_limits"], p.input_limits);
   write_fields(j["vehicle"], c.vehicle.battery, "battery_");
   write_fields(j["settings"], s);
   // Written only when used, so that existing suites' provenance stays as it was.

@@ -156,9 +156,10 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
 // --- planner ----------------------------------------------------------------
 
 void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesystem::path& suite_dir) {
-  const YamlMap m(section, {"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
-                            "min_check_distance", "no_return", "max_pyramids", "pixel_buffer", "fov_clearance",
-                            "f_min", "f_max", "w_max", "min_section_time", "max_tilt"});
+  const YamlMap m(section, joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
+                                        "min_check_distance", "no_return", "max_pyramids", "pixel_buffer",
+                                        "fov_clearance"},
+                                       fields::suite_keys<InputLimits>()}));
   if (const Opt v = m.get("platform")) {
     try {
       p.platform = load_platform_profile(find_platform_profile(v->as_string(), suite_dir));
@@ -195,12 +196,9 @@ void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesy
       m, "pixel_buffer", cc.pixel_buffer, [](double x) { return x >= 0 && x < 1e4; }, "must be in [0, 1e4) [px]");
   read_number(m, "fov_clearance", cc.fov_clearance, non_negative, "must be finite and >= 0 [m]");
   InputLimits& lim = p.input_limits;
-  const Opt f_min = read_number(m, "f_min", lim.f_min, non_negative, "must be finite and >= 0 [m/s^2]");
-  const Opt f_max = read_number(m, "f_max", lim.f_max, positive, "must be finite and > 0 [m/s^2]");
+  read_fields(m, lim);
+  const Opt f_min = m.get("f_min"), f_max = m.get("f_max");
   if ((f_min || f_max) && !(lim.f_min < lim.f_max)) blame(f_max, f_min).fail("f_max must be > f_min");
-  read_number(m, "w_max", lim.w_max, positive, "must be finite and > 0 [rad/s]");
-  read_number(m, "min_section_time", lim.min_section_time, positive, "must be finite and > 0 [s]");
-  read_number(m, "max_tilt", lim.max_tilt, positive, "must be finite and > 0 [rad] (>= pi: off)");
 }
 
 // --- variants ---------------------------------------------------------------

@@ -48,6 +48,21 @@ struct Where<BatteryParams> {
   static const BatteryParams& in(const EpisodeConfig& c) { return c.vehicle.battery; }
 };
 
+/// The planner section holds the fields of PlannerBudget, CollisionCheckerConfig and InputLimits.
+std::vector<std::string> planner_section_keys() {
+  return joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
+                       "min_check_distance", "no_return", "max_pyramids", "pixel_buffer", "fov_clearance"},
+                      fields::suite_keys<InputLimits>()});
+}
+
+template <>
+struct Where<InputLimits> {
+  static constexpr const char* kName = "InputLimits";
+  static constexpr const char* kSection = "planner";
+  static std::vector<std::string> section_keys() { return planner_section_keys(); }
+  static const InputLimits& in(const EpisodeConfig& c) { return c.planner.input_limits; }
+};
+
 // --- values from the rules ----------------------------------------------------
 
 /// A value the rule rejects: past an end, or a sign it forbids, or NaN.
@@ -144,7 +159,7 @@ std::string error_of(const T& t) {
 
 template <class T>
 class ConfigFields : public ::testing::Test {};
-using Structs = ::testing::Types<EpisodeSettings, BatteryParams>;
+using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

@@ -11,22 +11,7 @@
 
 namespace rappids {
 
-void CollisionCheckerConfig::validate() const {
-  const std::string c = "CollisionCheckerConfig.";
-  check::positive(c + "planning_radius", planning_radius);
-  check::positive(c + "min_check_distance", min_check_distance);
-  check::require(no_return == NoReturnPolicy::kFreeToMaxRange || no_return == NoReturnPolicy::kOccupiedAtMinRange,
-                 c + "no_return", "must be a NoReturnPolicy", static_cast<double>(no_return));
-  check::require(max_pyramids == -1 || max_pyramids > 0, c + "max_pyramids", "must be -1 (no cap) or > 0",
-                 max_pyramids);
-  check::require(pyramid_time_budget_s == -1.0 || pyramid_time_budget_s > 0.0, c + "pyramid_time_budget_s",
-                 "must be -1 (no budget) or > 0", pyramid_time_budget_s);
-  check::require(pixel_buffer >= 0.0 && pixel_buffer < 1e4, c + "pixel_buffer", "must be in [0, 1e4)", pixel_buffer);
-  check::non_negative(c + "fov_clearance", fov_clearance);
-  check::require(max_steps > 0, c + "max_steps", "must be > 0", max_steps);
-  check::require(near_duplicate_share > 0.0 && near_duplicate_share < 1e9, c + "near_duplicate_share",
-                 "must be in (0, 1e9)", near_duplicate_share);
-}
+void CollisionCheckerConfig::validate() const { fields::validate(*this, "CollisionCheckerConfig"); }
 
 InflationParams CollisionCheckerConfig::inflation_params() const {
   InflationParams p;

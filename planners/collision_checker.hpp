@@ -18,8 +18,13 @@
 #include "planners/pyramid.hpp"
 #include "planners/trajectory.hpp"
 #include "scenes/camera_model.hpp"
+#include "scenes/fields.hpp"
 
 namespace rappids {
+
+/// NoReturnPolicy's names in suite files and run.json.
+inline constexpr fields::Named<NoReturnPolicy> kNoReturnPolicyNames[] = {
+    {NoReturnPolicy::kFreeToMaxRange, "free-to-max-range"}, {NoReturnPolicy::kOccupiedAtMinRange, "occupied-at-min-range"}};
 
 struct CollisionCheckerConfig {
   double planning_radius = 0.6;     ///< [m] vehicle radius used for planning (the paper: 0.6)
@@ -51,6 +56,26 @@ struct CollisionCheckerConfig {
   /// 0.95 lowers FAR at cap 8 by < 0.01 but raises it unlimited by 0.02-0.035.
   double near_duplicate_share = 2.0;
 
+  /// What each field must be: the one list validate(), the suite parser
+  /// (`planner` section) and run.json (`planner.collision`) use
+  /// (scenes/fields.hpp). The last three were never in run.json: they are
+  /// written only when set.
+  static constexpr auto field_table() {
+    using C = CollisionCheckerConfig;
+    using namespace fields;
+    return std::array{
+        number("planning_radius", &C::planning_radius, positive(), "m"),
+        number("min_check_distance", &C::min_check_distance, positive(), "m"),
+        choice<&C::no_return>("no_return", kNoReturnPolicyNames),
+        integer("max_pyramids", &C::max_pyramids, closed(1, 1'000'000).or_off()),
+        // Not in suite files: it makes results depend on timing.
+        number("pyramid_time_budget_s", &C::pyramid_time_budget_s, positive().or_off(), "s").not_in_suites(),
+        number("pixel_buffer", &C::pixel_buffer, closed_open(0, 1e4), "px"),
+        number("fov_clearance", &C::fov_clearance, non_negative(), "m").written_unless_default(),
+        integer("max_steps", &C::max_steps, positive()).not_in_suites().written_unless_default(),
+        number("near_duplicate_share", &C::near_duplicate_share, open(0, 1e9)).not_in_suites().written_unless_default(),
+    };
+  }
   /// Throws std::invalid_argument naming the first bad field.
   void validate() const;
   InflationParams inflation_params() const;

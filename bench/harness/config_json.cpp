@@ -26,7 +26,6 @@ nlohmann::json to_json(const VariantSpec& v) {
 
 nlohmann::json to_json(const EpisodeConfig& c) {
   const PlannerConfig& p = c.planner;
-  const CollisionCheckerConfig& cc = p.collision;
   const PinholeIntrinsics& k = c.camera.intrinsics;
   const DepthNoise& n = c.camera.noise;
   const EpisodeSettings& s = c.settings;
@@ -38,13 +37,6 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"utility", p.utility},
         {"utility_params", to_json(p.utility_params)},
         {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}},
-        {"collision",
-         {{"planning_radius", cc.planning_radius},
-          {"min_check_distance", cc.min_check_distance},
-          {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free-to-max-range" : "occupied-at-min-range"},
-          {"max_pyramids", cc.max_pyramids},
-          {"pyramid_time_budget_s", cc.pyramid_time_budget_s},
-          {"pixel_buffer", cc.pixel_buffer}}},
         {"budget", {{"max_candidates", p.budget.max_candidates}, {"max_time_s", p.budget.max_time_s}}}}},
       {"vehicle",
        {{"mass_kg", c.vehicle.vehicle.mass_kg},
@@ -68,6 +60,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"baseline_m", n.baseline_m},
         {"dropout_probability", n.dropout_probability}}}};
   write_fields(j["planner"]["input_limits"], p.input_limits);
+  write_fields(j["planner"]["collision"], p.collision);
   write_fields(j["vehicle"], c.vehicle.battery, "battery_");
   write_fields(j["settings"], s);
   // Written only when used, so that existing suites' provenance stays as it was.

@@ -75,12 +75,6 @@ auto parse_enum(const YamlValue& v, F&& from_string) {
   }
 }
 
-NoReturnPolicy no_return_from_string(const std::string& s) {
-  if (s == "free-to-max-range") return NoReturnPolicy::kFreeToMaxRange;
-  if (s == "occupied-at-min-range") return NoReturnPolicy::kOccupiedAtMinRange;
-  throw std::invalid_argument("unknown no_return policy '" + s + "'; valid: free-to-max-range, occupied-at-min-range");
-}
-
 bool velocity_check_from_string(const std::string& s) {
   if (s == "per-axis") return true;
   if (s == "off") return false;
@@ -156,10 +150,8 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
 // --- planner ----------------------------------------------------------------
 
 void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesystem::path& suite_dir) {
-  const YamlMap m(section, joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
-                                        "min_check_distance", "no_return", "max_pyramids", "pixel_buffer",
-                                        "fov_clearance"},
-                                       fields::suite_keys<InputLimits>()}));
+  const YamlMap m(section, joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform"},
+                                       fields::suite_keys<CollisionCheckerConfig>(), fields::suite_keys<InputLimits>()}));
   if (const Opt v = m.get("platform")) {
     try {
       p.platform = load_platform_profile(find_platform_profile(v->as_string(), suite_dir));
@@ -183,18 +175,7 @@ void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesy
       p.budget.max_model_time_s == -1.0)
     (candidates ? *candidates : max_time ? *max_time : *max_model)
         .fail("candidates, max_time_s and max_model_time_s may not all be -1 (no budget)");
-  CollisionCheckerConfig& cc = p.collision;
-  read_number(m, "planning_radius", cc.planning_radius, positive, "must be finite and > 0 [m]");
-  read_number(m, "min_check_distance", cc.min_check_distance, positive, "must be finite and > 0 [m]");
-  if (const Opt v = m.get("no_return")) cc.no_return = parse_enum(*v, no_return_from_string);
-  if (const Opt v = m.get("max_pyramids")) {
-    const std::int64_t n = integer(*v, -1, 1'000'000);
-    if (n == 0) v->fail("must be >= 1 (or -1: no limit)");
-    cc.max_pyramids = static_cast<int>(n);
-  }
-  read_number(
-      m, "pixel_buffer", cc.pixel_buffer, [](double x) { return x >= 0 && x < 1e4; }, "must be in [0, 1e4) [px]");
-  read_number(m, "fov_clearance", cc.fov_clearance, non_negative, "must be finite and >= 0 [m]");
+  read_fields(m, p.collision);
   InputLimits& lim = p.input_limits;
   read_fields(m, lim);
   const Opt f_min = m.get("f_min"), f_max = m.get("f_max");

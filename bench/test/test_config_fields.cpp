@@ -50,9 +50,8 @@ struct Where<BatteryParams> {
 
 /// The planner section holds the fields of PlannerBudget, CollisionCheckerConfig and InputLimits.
 std::vector<std::string> planner_section_keys() {
-  return joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
-                       "min_check_distance", "no_return", "max_pyramids", "pixel_buffer", "fov_clearance"},
-                      fields::suite_keys<InputLimits>()});
+  return joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform"},
+                      fields::suite_keys<CollisionCheckerConfig>(), fields::suite_keys<InputLimits>()});
 }
 
 template <>
@@ -61,6 +60,14 @@ struct Where<InputLimits> {
   static constexpr const char* kSection = "planner";
   static std::vector<std::string> section_keys() { return planner_section_keys(); }
   static const InputLimits& in(const EpisodeConfig& c) { return c.planner.input_limits; }
+};
+
+template <>
+struct Where<CollisionCheckerConfig> {
+  static constexpr const char* kName = "CollisionCheckerConfig";
+  static constexpr const char* kSection = "planner";
+  static std::vector<std::string> section_keys() { return planner_section_keys(); }
+  static const CollisionCheckerConfig& in(const EpisodeConfig& c) { return c.planner.collision; }
 };
 
 // --- values from the rules ----------------------------------------------------
@@ -159,7 +166,7 @@ std::string error_of(const T& t) {
 
 template <class T>
 class ConfigFields : public ::testing::Test {};
-using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits>;
+using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

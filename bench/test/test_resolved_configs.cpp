@@ -52,6 +52,20 @@ std::string read_text(const fs::path& p) {
   return s.str();
 }
 
+/// "" if a == b, else the first line where they differ, from each.
+std::string first_difference(const std::string& a, const std::string& b) {
+  if (a == b) return "";
+  std::istringstream sa(a), sb(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(sa, la)), more_b = static_cast<bool>(std::getline(sb, lb));
+    if (!more_a && !more_b) return "(the same lines, other bytes)";
+    if (!more_a || !more_b || la != lb)
+      return "line " + std::to_string(line) + ": now '" + (more_a ? la : "<end>") + "', fixture '" +
+             (more_b ? lb : "<end>") + "'";
+  }
+}
+
 TEST(ResolvedConfigs, EveryShippedSuiteWritesTheBytesOfItsFixture) {
   const bool write = std::getenv("RAPPIDS_WRITE_RESOLVED_CONFIGS") != nullptr;
   const std::vector<fs::path> all = suites();
@@ -61,7 +75,7 @@ TEST(ResolvedConfigs, EveryShippedSuiteWritesTheBytesOfItsFixture) {
     const std::string now = resolved(suite) + "\n";
     if (write) std::ofstream(fixture, std::ios::binary) << now;
     ASSERT_TRUE(fs::exists(fixture)) << fixture;
-    EXPECT_EQ(now, read_text(fixture)) << suite << " resolves to other bytes than " << fixture;
+    EXPECT_EQ(first_difference(now, read_text(fixture)), "") << suite << " resolves to other bytes than " << fixture;
   }
 }
 
@@ -74,6 +88,7 @@ TEST(ResolvedConfigs, TheEveryKeyFixtureHoldsItsValues) {
   EXPECT_EQ(plain.at("camera").at("noise"), "stereo");
   EXPECT_EQ(plain.at("vehicle").at("battery_capacity_Ah"), 2.5);
   EXPECT_EQ(plain.at("planner").at("collision").at("no_return"), "occupied-at-min-range");
+  EXPECT_EQ(plain.at("planner").at("collision").at("fov_clearance"), 0.1);  // written since it is set
   EXPECT_EQ(plain.at("planner").at("budget").at("max_candidates"), 500);
   EXPECT_EQ(plain.at("planner").at("input_limits").at("max_tilt"), 0.6);
   const nlohmann::json& overridden = j.at("scene_sets").at(1).at("base_config");

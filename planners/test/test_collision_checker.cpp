@@ -60,10 +60,10 @@ TEST(CollisionCheckerConfig, BadValuesNameFieldAndValue) {
   EXPECT_EQ(error(c), "CollisionCheckerConfig.planning_radius must be finite and > 0, got 0");
   c = {};
   c.max_pyramids = 0;
-  EXPECT_EQ(error(c), "CollisionCheckerConfig.max_pyramids must be -1 (no cap) or > 0, got 0");
+  EXPECT_EQ(error(c), "CollisionCheckerConfig.max_pyramids must be in [1, 1000000], or -1 (off), got 0");
   c = {};
   c.pyramid_time_budget_s = -0.5;
-  EXPECT_EQ(error(c), "CollisionCheckerConfig.pyramid_time_budget_s must be -1 (no budget) or > 0, got -0.5");
+  EXPECT_EQ(error(c), "CollisionCheckerConfig.pyramid_time_budget_s must be finite and > 0, or -1 (off), got -0.5");
   c = {};
   c.fov_clearance = std::numeric_limits<double>::infinity();
   EXPECT_EQ(error(c), "CollisionCheckerConfig.fov_clearance must be finite and >= 0, got inf");

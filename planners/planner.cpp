@@ -31,12 +31,7 @@ CandidateStatus PlanResult::rejected_most() const {
 }
 
 void PlannerBudget::validate() const {
-  check::require(max_candidates == -1 || max_candidates > 0, "PlannerBudget.max_candidates", "must be > 0 or -1",
-                 max_candidates);
-  check::require(max_time_s == -1.0 || (max_time_s > 0.0 && std::isfinite(max_time_s)), "PlannerBudget.max_time_s",
-                 "must be finite and > 0 or -1 [s]", max_time_s);
-  check::require(max_model_time_s == -1.0 || (max_model_time_s > 0.0 && std::isfinite(max_model_time_s)),
-                 "PlannerBudget.max_model_time_s", "must be finite and > 0 or -1 [s]", max_model_time_s);
+  fields::validate(*this, "PlannerBudget");
   if (max_candidates == -1 && max_time_s == -1.0 && max_model_time_s == -1.0)
     throw std::invalid_argument(
         "PlannerBudget: max_candidates, max_time_s and max_model_time_s are all unlimited (-1)");

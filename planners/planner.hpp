@@ -22,6 +22,7 @@
 #include "planners/utility.hpp"
 #include "planners/velocity_admissibility.hpp"
 #include "scenes/camera_model.hpp"
+#include "scenes/fields.hpp"
 
 namespace rappids {
 
@@ -31,9 +32,27 @@ namespace rappids {
 /// first; -1 disables a limit (not all three). Deterministic runs use the
 /// count and the modelled time, never the wall time.
 struct PlannerBudget {
+  /// Most candidates per frame accepted (the paper samples 1000): a guard
+  /// against typos such as 2e9.
+  static constexpr int kMaxCandidates = 1'000'000;
   int max_candidates = 1000;
   double max_time_s = -1.0;        ///< [s] wall time
   double max_model_time_s = -1.0;  ///< [s] modelled time; needs PlannerConfig::platform
+
+  /// What each field must be: the one list validate(), the suite parser
+  /// (`planner` section) and run.json (`planner.budget`) use
+  /// (scenes/fields.hpp).
+  static constexpr auto field_table() {
+    using B = PlannerBudget;
+    using namespace fields;
+    return std::array{
+        integer("max_candidates", &B::max_candidates, closed(1, kMaxCandidates).or_off()).suite_key("candidates"),
+        number("max_time_s", &B::max_time_s, positive().or_off(), "s"),
+        // Written only when used, so that earlier suites' provenance stays as it was.
+        number("max_model_time_s", &B::max_model_time_s, positive().or_off(), "s").written_unless_default(),
+    };
+  }
+  /// The table's requirements, then: not all three -1.
   void validate() const;
 };
 

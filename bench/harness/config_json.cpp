@@ -36,8 +36,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"sampler_params", to_json(p.sampler_params)},
         {"utility", p.utility},
         {"utility_params", to_json(p.utility_params)},
-        {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}},
-        {"budget", {{"max_candidates", p.budget.max_candidates}, {"max_time_s", p.budget.max_time_s}}}}},
+        {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}}}},
       {"vehicle",
        {{"mass_kg", c.vehicle.vehicle.mass_kg},
         {"acceleration_source", to_string(c.vehicle.acceleration_source)},
@@ -61,10 +60,9 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"dropout_probability", n.dropout_probability}}}};
   write_fields(j["planner"]["input_limits"], p.input_limits);
   write_fields(j["planner"]["collision"], p.collision);
+  write_fields(j["planner"]["budget"], p.budget);
   write_fields(j["vehicle"], c.vehicle.battery, "battery_");
   write_fields(j["settings"], s);
-  // Written only when used, so that existing suites' provenance stays as it was.
-  if (p.budget.max_model_time_s != -1.0) j["planner"]["budget"]["max_model_time_s"] = p.budget.max_model_time_s;
   if (p.platform) j["planner"]["platform"] = to_json(*p.platform);
   return j;
 }

@@ -25,10 +25,6 @@ void EpisodeSettings::validate() const {
 }
 
 void EpisodeConfig::validate() const {
-  if (planner.budget.max_candidates > kMaxCandidates)
-    throw std::invalid_argument("PlannerBudget.max_candidates is invalid: " +
-                                std::to_string(planner.budget.max_candidates) + " candidates per frame asked, the limit is " +
-                                std::to_string(kMaxCandidates));
   planner.validate();
   vehicle.validate();
   yaw.validate();

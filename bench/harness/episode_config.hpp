@@ -76,15 +76,12 @@ struct EpisodeSettings {
 };
 
 struct EpisodeConfig {
-  /// Most candidates per frame accepted (PlannerBudget.max_candidates; the
-  /// paper samples 1000): a guard against typos such as 2e9.
-  static constexpr int kMaxCandidates = 1'000'000;
   PlannerConfig planner;
   VehicleConfig vehicle;
   YawPolicyConfig yaw;
   DepthCameraSpec camera;
   EpisodeSettings settings;
-  /// Every part's validate(), and the caps above; std::invalid_argument.
+  /// Every part's validate(), then: a latency model needs a platform; std::invalid_argument.
   void validate() const;
 };
 

@@ -35,7 +35,6 @@ bool positive(double x) { return std::isfinite(x) && x > 0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0; }
 bool probability(double x) { return x >= 0 && x <= 1; }
 bool finite(double x) { return std::isfinite(x); }
-bool positive_or_minus_one(double x) { return x == -1.0 || positive(x); }
 
 double number(const YamlValue& v, Rule ok, const char* rule) {
   const double x = v.as_number();
@@ -150,7 +149,7 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
 // --- planner ----------------------------------------------------------------
 
 void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesystem::path& suite_dir) {
-  const YamlMap m(section, joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform"},
+  const YamlMap m(section, joined_keys({{"platform"}, fields::suite_keys<PlannerBudget>(),
                                        fields::suite_keys<CollisionCheckerConfig>(), fields::suite_keys<InputLimits>()}));
   if (const Opt v = m.get("platform")) {
     try {
@@ -159,18 +158,10 @@ void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesy
       v->fail(e.what());
     }
   }
-  const Opt max_model = read_number(m, "max_model_time_s", p.budget.max_model_time_s, positive_or_minus_one,
-                                    "must be finite and > 0, or -1 (off) [s]");
+  read_fields(m, p.budget);
+  const Opt candidates = m.get("candidates"), max_time = m.get("max_time_s"), max_model = m.get("max_model_time_s");
   if (max_model && p.budget.max_model_time_s > 0 && !p.platform)
     max_model->fail("needs a platform to model the time on (planner.platform, e.g. xavier)");
-  const Opt candidates = m.get("candidates");
-  if (candidates) {
-    const std::int64_t n = integer(*candidates, -1, EpisodeConfig::kMaxCandidates);
-    if (n == 0) candidates->fail("must be >= 1 (or -1: no candidate limit, with max_time_s)");
-    p.budget.max_candidates = static_cast<int>(n);
-  }
-  const Opt max_time =
-      read_number(m, "max_time_s", p.budget.max_time_s, positive_or_minus_one, "must be finite and > 0, or -1 (off)");
   if ((candidates || max_time || max_model) && p.budget.max_candidates == -1 && p.budget.max_time_s == -1.0 &&
       p.budget.max_model_time_s == -1.0)
     (candidates ? *candidates : max_time ? *max_time : *max_model)

@@ -50,8 +50,8 @@ struct Where<BatteryParams> {
 
 /// The planner section holds the fields of PlannerBudget, CollisionCheckerConfig and InputLimits.
 std::vector<std::string> planner_section_keys() {
-  return joined_keys({{"candidates", "max_time_s", "max_model_time_s", "platform"},
-                      fields::suite_keys<CollisionCheckerConfig>(), fields::suite_keys<InputLimits>()});
+  return joined_keys({{"platform"}, fields::suite_keys<PlannerBudget>(), fields::suite_keys<CollisionCheckerConfig>(),
+                      fields::suite_keys<InputLimits>()});
 }
 
 template <>
@@ -68,6 +68,14 @@ struct Where<CollisionCheckerConfig> {
   static constexpr const char* kSection = "planner";
   static std::vector<std::string> section_keys() { return planner_section_keys(); }
   static const CollisionCheckerConfig& in(const EpisodeConfig& c) { return c.planner.collision; }
+};
+
+template <>
+struct Where<PlannerBudget> {
+  static constexpr const char* kName = "PlannerBudget";
+  static constexpr const char* kSection = "planner";
+  static std::vector<std::string> section_keys() { return planner_section_keys(); }
+  static const PlannerBudget& in(const EpisodeConfig& c) { return c.planner.budget; }
 };
 
 // --- values from the rules ----------------------------------------------------
@@ -166,7 +174,7 @@ std::string error_of(const T& t) {
 
 template <class T>
 class ConfigFields : public ::testing::Test {};
-using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig>;
+using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig, PlannerBudget>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

@@ -327,7 +327,7 @@ TEST(CliBounds, FlyAndCheckRefuseWhatTheyCannotDo) {
   };
   for (const Case& c : std::vector<Case>{
            {{"fly", "--episode-seed", "-1"}, "--episode-seed"},
-           {{"fly", "--candidates", "2000000000"}, "the limit is 1000000"},
+           {{"fly", "--candidates", "2000000000"}, "PlannerBudget.max_candidates must be in [1, 1000000], or -1 (off)"},
            {{"fly", "--time-limit", "1e7"}, "EpisodeSettings.time_limit_s must be in (0, 3600], got 1e+07"},
            {{"fly", "--out", ""}, "--out"},
            {{"check", "--scenes-count", "0"}, "--scenes-count"},

@@ -115,7 +115,7 @@ TEST(SuiteSweep, ErrorsNameTheKeyAndValue) {
       {"    sweep: {planner.candidates: [10], episode.candidates: [5]}\n", "share the name part 'candidates'"},
       {"    density: 0.1\n    sweep: {density: [0.2]}\n", "is also given outside the sweep"},
       {"    sweep: {density: [-1]}\n", "must be finite and >= 0"},  // a bad value is located like any other
-      {"    sweep: {planner.candidates: [0]}\n", "must be >= 1"},
+      {"    sweep: {planner.candidates: [0]}\n", "must be in [1, 1000000], or -1 (off)"},
       {"    sweep: {density: [0.1, 0.2], episode.time_limit_s: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, "
        "21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31, 32, 33, 34, 35, 36, 37, 38, 39, 40, 41, 42, 43, 44, 45, 46, 47, 48, "
        "49, 50, 51, 52, 53, 54, 55, 56, 57, 58, 59, 60, 61, 62, 63, 64, 65, 66, 67, 68, 69, 70, 71, 72, 73, 74, 75, 76, "

@@ -2,6 +2,7 @@
 // The depth camera's data model, shared by the renderer (scenes/) and the
 // planner (planners/). Header-only and free of Embree: the planner links this
 // and nothing else of scenes/.
+#include <array>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "scenes/check.hpp"
+#include "scenes/fields.hpp"
 
 namespace rappids {
 
@@ -29,20 +31,32 @@ struct PinholeIntrinsics {
   /// every frame holds width*height depths, and episodes keep frames).
   static constexpr long long kMaxPixels = 4096LL * 4096LL;
 
-  /// Throws std::invalid_argument naming the first bad field.
+  /// What each field must be: the one list validate(), the suite parser
+  /// (`episode.camera`) and run.json (`camera`) use (scenes/fields.hpp).
+  static constexpr auto field_table() {
+    using K = PinholeIntrinsics;
+    using namespace fields;
+    return std::array{
+        integer("width", &K::width, closed(1, 16384), "px"),
+        integer("height", &K::height, closed(1, 16384), "px"),
+        number("fx", &K::fx, positive(), "px"),
+        number("fy", &K::fy, positive(), "px"),
+        number("cx", &K::cx, finite(), "px"),
+        number("cy", &K::cy, finite(), "px"),
+        number("min_range", &K::min_range, positive(), "m"),
+        number("max_range", &K::max_range, positive(), "m"),
+    };
+  }
+
+  /// Throws std::invalid_argument naming the first bad field: the table's
+  /// requirements, then width x height <= kMaxPixels, max_range > min_range.
   void validate() const {
-    check::require(width > 0, "PinholeIntrinsics.width", "must be > 0", width);
-    check::require(height > 0, "PinholeIntrinsics.height", "must be > 0", height);
+    fields::validate(*this, "PinholeIntrinsics");
     if (static_cast<long long>(width) * height > kMaxPixels)
       throw std::invalid_argument("PinholeIntrinsics width x height is invalid: " + std::to_string(width) + " x " +
                                   std::to_string(height) + " = " +
                                   std::to_string(static_cast<long long>(width) * height) +
                                   " pixels, more than the limit " + std::to_string(kMaxPixels) + " (4096 x 4096)");
-    check::positive("PinholeIntrinsics.fx", fx);
-    check::positive("PinholeIntrinsics.fy", fy);
-    check::finite("PinholeIntrinsics.cx", cx);
-    check::finite("PinholeIntrinsics.cy", cy);
-    check::positive("PinholeIntrinsics.min_range", min_range);
     check::greater("PinholeIntrinsics.max_range", max_range, min_range, "min_range");
   }
 

@@ -26,7 +26,6 @@ nlohmann::json to_json(const VariantSpec& v) {
 
 nlohmann::json to_json(const EpisodeConfig& c) {
   const PlannerConfig& p = c.planner;
-  const PinholeIntrinsics& k = c.camera.intrinsics;
   const DepthNoise& n = c.camera.noise;
   const EpisodeSettings& s = c.settings;
   const Eigen::Vector3d mount = c.camera.X_BC.translation();
@@ -45,15 +44,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"control_dt_s", c.vehicle.control_dt_s}}},
       {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
       {"camera",
-       {{"width", k.width},
-        {"height", k.height},
-        {"fx", k.fx},
-        {"fy", k.fy},
-        {"cx", k.cx},
-        {"cy", k.cy},
-        {"min_range", k.min_range},
-        {"max_range", k.max_range},
-        {"mount_p_BC", {mount.x(), mount.y(), mount.z()}},
+       {{"mount_p_BC", {mount.x(), mount.y(), mount.z()}},
         {"noise", n.kind == DepthNoise::Kind::kOff ? "off" : "stereo"},
         {"sigma_disparity_px", n.sigma_disparity_px},
         {"baseline_m", n.baseline_m},
@@ -62,6 +53,7 @@ nlohmann::json to_json(const EpisodeConfig& c) {
   write_fields(j["planner"]["collision"], p.collision);
   write_fields(j["planner"]["budget"], p.budget);
   write_fields(j["vehicle"], c.vehicle.battery, "battery_");
+  write_fields(j["camera"], c.camera.intrinsics);
   write_fields(j["settings"], s);
   if (p.platform) j["planner"]["platform"] = to_json(*p.platform);
   return j;

@@ -87,33 +87,29 @@ const YamlValue& blame(const Opt& first, const Opt& second) { return first ? *fi
 // --- episode ----------------------------------------------------------------
 
 void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
-  const YamlMap m(section, {"width", "height", "fx", "fy", "cx", "cy", "min_range", "max_range", "noise",
-                            "sigma_disparity_px", "baseline_m", "dropout_probability"});
+  const YamlMap m(section, joined_keys({fields::suite_keys<PinholeIntrinsics>(),
+                                       {"noise", "sigma_disparity_px", "baseline_m", "dropout_probability"}}));
   PinholeIntrinsics& K = cam.intrinsics;
-  const Opt width = m.get("width"), height = m.get("height");
-  // A new resolution alone keeps the field of view: fx, cx (fy, cy) scale with it.
+  const PinholeIntrinsics before = K;
+  read_fields(m, K);
+  const Opt width = m.get("width"), height = m.get("height"), cx = m.get("cx"), cy = m.get("cy");
+  // A new resolution alone keeps the field of view: fx, cx (fy, cy) not given scale with it.
   if (width) {
-    const double scale = static_cast<double>(integer(*width, 1, 16384)) / K.width;
-    K.width = static_cast<int>(width->as_integer());
-    K.fx *= scale;
-    K.cx *= scale;
+    const double scale = static_cast<double>(K.width) / before.width;
+    if (!m.get("fx")) K.fx = before.fx * scale;
+    if (!cx) K.cx = before.cx * scale;
   }
   if (height) {
-    const double scale = static_cast<double>(integer(*height, 1, 16384)) / K.height;
-    K.height = static_cast<int>(height->as_integer());
-    K.fy *= scale;
-    K.cy *= scale;
+    const double scale = static_cast<double>(K.height) / before.height;
+    if (!m.get("fy")) K.fy = before.fy * scale;
+    if (!cy) K.cy = before.cy * scale;
   }
-  read_number(m, "fx", K.fx, positive, "must be finite and > 0 [px]");
-  read_number(m, "fy", K.fy, positive, "must be finite and > 0 [px]");
-  const Opt cx = read_number(m, "cx", K.cx, finite, "must be finite [px]");
-  const Opt cy = read_number(m, "cy", K.cy, finite, "must be finite [px]");
   if ((cx || width) && !(K.cx >= 0 && K.cx <= K.width)) blame(cx, width).fail("cx must be in [0, width]");
   if ((cy || height) && !(K.cy >= 0 && K.cy <= K.height)) blame(cy, height).fail("cy must be in [0, height]");
-  const Opt min_range = read_number(
-      m, "min_range", K.min_range, [](double x) { return x >= 0.001 && x < 65.535; }, "must be in [0.001, 65.535) [m]");
-  const Opt max_range = read_number(
-      m, "max_range", K.max_range, [](double x) { return x > 0 && x <= 65.535; }, "must be in (0, 65.535] [m]");
+  // The depth image's uint16 millimetres hold 1 mm .. 65.535 m (DepthCameraSpec::validate).
+  const Opt min_range = m.get("min_range"), max_range = m.get("max_range");
+  if (min_range && !(K.min_range >= 0.001 && K.min_range < 65.535)) min_range->fail("must be in [0.001, 65.535) [m]");
+  if (max_range && !(K.max_range <= 65.535)) max_range->fail("must be in (0, 65.535] [m]");
   if ((min_range || max_range) && !(K.max_range > K.min_range))
     blame(max_range, min_range).fail("max_range must be > min_range");
   if (const Opt v = m.get("noise")) cam.noise.kind = parse_enum(*v, DepthNoise::parse_kind);

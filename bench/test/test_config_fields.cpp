@@ -78,6 +78,17 @@ struct Where<PlannerBudget> {
   static const PlannerBudget& in(const EpisodeConfig& c) { return c.planner.budget; }
 };
 
+template <>
+struct Where<PinholeIntrinsics> {
+  static constexpr const char* kName = "PinholeIntrinsics";
+  static constexpr const char* kSection = "episode.camera";
+  static std::vector<std::string> section_keys() {
+    return joined_keys({fields::suite_keys<PinholeIntrinsics>(),
+                        {"noise", "sigma_disparity_px", "baseline_m", "dropout_probability"}});
+  }
+  static const PinholeIntrinsics& in(const EpisodeConfig& c) { return c.camera.intrinsics; }
+};
+
 // --- values from the rules ----------------------------------------------------
 
 /// A value the rule rejects: past an end, or a sign it forbids, or NaN.
@@ -174,7 +185,8 @@ std::string error_of(const T& t) {
 
 template <class T>
 class ConfigFields : public ::testing::Test {};
-using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig, PlannerBudget>;
+using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig, PlannerBudget,
+                                 PinholeIntrinsics>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

@@ -15,13 +15,7 @@
 
 namespace rappids {
 
-void DepthNoise::validate() const {
-  check::require(kind == Kind::kOff || kind == Kind::kStereo, "DepthNoise.kind", "must be off or stereo",
-                 static_cast<double>(kind));
-  check::non_negative("DepthNoise.sigma_disparity_px", sigma_disparity_px);
-  check::positive("DepthNoise.baseline_m", baseline_m);
-  check::in_range("DepthNoise.dropout_probability", dropout_probability, 0.0, 1.0);
-}
+void DepthNoise::validate() const { fields::validate(*this, "DepthNoise"); }
 
 double DepthNoise::sigma_z(double z, double fx) const {
   if (kind == Kind::kOff) return 0.0;
@@ -29,17 +23,15 @@ double DepthNoise::sigma_z(double z, double fx) const {
 }
 
 DepthNoise::Kind DepthNoise::parse_kind(const std::string& name) {
-  if (name == "off") return Kind::kOff;
-  if (name == "stereo") return Kind::kStereo;
-  throw std::invalid_argument("DepthNoise.kind is invalid: \"" + name + "\" (valid: off, stereo)");
+  Kind k{};
+  if (!fields::value_of(kKindNames, name, k))
+    throw std::invalid_argument("DepthNoise.kind is invalid: \"" + name + "\" (valid: off, stereo)");
+  return k;
 }
 
 const char* DepthNoise::kind_name(Kind kind) {
-  switch (kind) {
-    case Kind::kOff: return "off";
-    case Kind::kStereo: return "stereo";
-  }
-  return "?";
+  const char* name = fields::name_of(kKindNames, kind);
+  return name ? name : "?";
 }
 
 namespace {

@@ -15,20 +15,37 @@
 // AVX-512 (AVX-512 also computes the SplitMix64 words eight at a time); all
 // give the same bits. (Until issue 13 the high bits gave one deviate each by
 // the inverse normal CDF: 3x the cost.)
+#include <array>
 #include <cstdint>
 #include <string>
 
+#include "scenes/fields.hpp"
 #include "scenes/random.hpp"
 
 namespace rappids {
 
 struct DepthNoise {
   enum class Kind { kOff, kStereo };
+  /// Kind's names in suite files and run.json.
+  static constexpr fields::Named<Kind> kKindNames[] = {{Kind::kOff, "off"}, {Kind::kStereo, "stereo"}};
   Kind kind = Kind::kOff;             ///< off: exact depth (the default)
   double sigma_disparity_px = 0.08;   ///< stereo matching noise, 1 sigma [px]
   double baseline_m = 0.05;           ///< stereo baseline [m] (D435i: 50 mm)
-  double dropout_probability = 0.01;  ///< chance a returning pixel reads 0, in [0, 1]
+  double dropout_probability = 0.01;  ///< chance a returning pixel reads 0
 
+  /// What each field must be: the one list validate(), the suite parser
+  /// (`episode.camera`, where `kind` is `noise`) and run.json (`camera`) use
+  /// (scenes/fields.hpp).
+  static constexpr auto field_table() {
+    using N = DepthNoise;
+    using namespace fields;
+    return std::array{
+        choice<&N::kind>("kind", kKindNames).suite_key("noise").json_key("noise"),
+        number("sigma_disparity_px", &N::sigma_disparity_px, non_negative(), "px"),
+        number("baseline_m", &N::baseline_m, positive(), "m"),
+        number("dropout_probability", &N::dropout_probability, closed(0, 1)),
+    };
+  }
   /// Throws std::invalid_argument naming the bad field and value.
   void validate() const;
 

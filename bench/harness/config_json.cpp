@@ -26,7 +26,6 @@ nlohmann::json to_json(const VariantSpec& v) {
 
 nlohmann::json to_json(const EpisodeConfig& c) {
   const PlannerConfig& p = c.planner;
-  const DepthNoise& n = c.camera.noise;
   const EpisodeSettings& s = c.settings;
   const Eigen::Vector3d mount = c.camera.X_BC.translation();
   nlohmann::json j = {
@@ -43,17 +42,13 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"physics_dt_s", c.vehicle.physics_dt_s},
         {"control_dt_s", c.vehicle.control_dt_s}}},
       {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
-      {"camera",
-       {{"mount_p_BC", {mount.x(), mount.y(), mount.z()}},
-        {"noise", n.kind == DepthNoise::Kind::kOff ? "off" : "stereo"},
-        {"sigma_disparity_px", n.sigma_disparity_px},
-        {"baseline_m", n.baseline_m},
-        {"dropout_probability", n.dropout_probability}}}};
+      {"camera", {{"mount_p_BC", {mount.x(), mount.y(), mount.z()}}}}};
   write_fields(j["planner"]["input_limits"], p.input_limits);
   write_fields(j["planner"]["collision"], p.collision);
   write_fields(j["planner"]["budget"], p.budget);
   write_fields(j["vehicle"], c.vehicle.battery, "battery_");
   write_fields(j["camera"], c.camera.intrinsics);
+  write_fields(j["camera"], c.camera.noise);
   write_fields(j["settings"], s);
   if (p.platform) j["planner"]["platform"] = to_json(*p.platform);
   return j;

@@ -33,7 +33,6 @@ std::string format_number(double x) {
 using Rule = bool (*)(double);
 bool positive(double x) { return std::isfinite(x) && x > 0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0; }
-bool probability(double x) { return x >= 0 && x <= 1; }
 bool finite(double x) { return std::isfinite(x); }
 
 double number(const YamlValue& v, Rule ok, const char* rule) {
@@ -87,8 +86,7 @@ const YamlValue& blame(const Opt& first, const Opt& second) { return first ? *fi
 // --- episode ----------------------------------------------------------------
 
 void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
-  const YamlMap m(section, joined_keys({fields::suite_keys<PinholeIntrinsics>(),
-                                       {"noise", "sigma_disparity_px", "baseline_m", "dropout_probability"}}));
+  const YamlMap m(section, joined_keys({fields::suite_keys<PinholeIntrinsics>(), fields::suite_keys<DepthNoise>()}));
   PinholeIntrinsics& K = cam.intrinsics;
   const PinholeIntrinsics before = K;
   read_fields(m, K);
@@ -112,10 +110,7 @@ void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
   if (max_range && !(K.max_range <= 65.535)) max_range->fail("must be in (0, 65.535] [m]");
   if ((min_range || max_range) && !(K.max_range > K.min_range))
     blame(max_range, min_range).fail("max_range must be > min_range");
-  if (const Opt v = m.get("noise")) cam.noise.kind = parse_enum(*v, DepthNoise::parse_kind);
-  read_number(m, "sigma_disparity_px", cam.noise.sigma_disparity_px, non_negative, "must be finite and >= 0 [px]");
-  read_number(m, "baseline_m", cam.noise.baseline_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "dropout_probability", cam.noise.dropout_probability, probability, "must be in [0, 1]");
+  read_fields(m, cam.noise);
 }
 
 void parse_battery(const YamlValue& section, BatteryParams& b) {

@@ -83,10 +83,17 @@ struct Where<PinholeIntrinsics> {
   static constexpr const char* kName = "PinholeIntrinsics";
   static constexpr const char* kSection = "episode.camera";
   static std::vector<std::string> section_keys() {
-    return joined_keys({fields::suite_keys<PinholeIntrinsics>(),
-                        {"noise", "sigma_disparity_px", "baseline_m", "dropout_probability"}});
+    return joined_keys({fields::suite_keys<PinholeIntrinsics>(), fields::suite_keys<DepthNoise>()});
   }
   static const PinholeIntrinsics& in(const EpisodeConfig& c) { return c.camera.intrinsics; }
+};
+
+template <>
+struct Where<DepthNoise> {
+  static constexpr const char* kName = "DepthNoise";
+  static constexpr const char* kSection = "episode.camera";
+  static std::vector<std::string> section_keys() { return Where<PinholeIntrinsics>::section_keys(); }
+  static const DepthNoise& in(const EpisodeConfig& c) { return c.camera.noise; }
 };
 
 // --- values from the rules ----------------------------------------------------
@@ -186,7 +193,7 @@ std::string error_of(const T& t) {
 template <class T>
 class ConfigFields : public ::testing::Test {};
 using Structs = ::testing::Types<EpisodeSettings, BatteryParams, InputLimits, CollisionCheckerConfig, PlannerBudget,
-                                 PinholeIntrinsics>;
+                                 PinholeIntrinsics, DepthNoise>;
 TYPED_TEST_SUITE(ConfigFields, Structs);
 
 TYPED_TEST(ConfigFields, TheDefaultsAreValid) { EXPECT_EQ(error_of(TypeParam{}), ""); }

@@ -54,7 +54,7 @@
 //       v_max: 3.0              # per-axis speed limit [m/s] (> 0)
 //       thrust_adaptation: kv+km        # off | kv | kv+km
 //   episode:                    # EpisodeSettings (defaults: the paper's experiment)
-//     time_limit_s: 30          # > 0
+//     time_limit_s: 30          # in (0, 3600]
 //     goal_distance: 30         # sets ForestSpec.goal_distance of every scene set; a
 //                               # set's spec.goal_distance wins over the suite-level one
 //                               # (a set may not give both spec.goal_distance and
@@ -81,7 +81,7 @@
 //       capacity_Ah: 1.0   initial_soc: 0.6       # a sagging battery; soc in (0, 1]
 //       internal_resistance_ohm: 0.02   auxiliary_power_W: 20
 //   planner:
-//     candidates: 1000          # PlannerBudget.max_candidates (>= 1, or -1 with max_time_s)
+//     candidates: 1000          # PlannerBudget.max_candidates (in [1, 1e6], or -1 with max_time_s)
 //     max_time_s: -1            # wall-clock budget per frame (> 0 makes results timing dependent)
 //     max_model_time_s: -1      # modelled-time budget per frame [s] on `platform` (deterministic)
 //     platform: xavier          # a platform profile (planners/cost_model.hpp): NAME.json in the
@@ -91,6 +91,14 @@
 //     max_pyramids: -1   pixel_buffer: 2.0   fov_clearance: 0.0
 //     f_min: 5   f_max: 30   w_max: 20   min_section_time: 0.02  # input limits
 //     max_tilt: 0.5             # thrust tilt from vertical [rad] (>= pi: off)
+//
+// The keys of `episode`, `episode.camera`, `episode.battery` and `planner`
+// are the fields of EpisodeSettings, PinholeIntrinsics and DepthNoise,
+// BatteryParams, and PlannerBudget, CollisionCheckerConfig and InputLimits
+// (plus goal_distance, camera, battery and platform): each struct's
+// field_table() (scenes/fields.hpp) names its keys and says what each value
+// must be and in which unit, for the parser, validate() and run.json alike;
+// the ranges above repeat the tables for the reader.
 //
 // Scalars follow the YAML 1.2 core schema (yaml_reader.hpp): `off` is a
 // string, quoted numbers are strings. Unknown keys, wrong types, impossible

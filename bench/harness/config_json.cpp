@@ -1,5 +1,6 @@
 #include "bench/harness/config_json.hpp"
 
+#include "bench/harness/config_fields.hpp"
 #include "bench/harness/platform_profile_json.hpp"
 
 namespace rappids {
@@ -25,9 +26,6 @@ nlohmann::json to_json(const VariantSpec& v) {
 
 nlohmann::json to_json(const EpisodeConfig& c) {
   const PlannerConfig& p = c.planner;
-  const CollisionCheckerConfig& cc = p.collision;
-  const PinholeIntrinsics& k = c.camera.intrinsics;
-  const DepthNoise& n = c.camera.noise;
   const EpisodeSettings& s = c.settings;
   const Eigen::Vector3d mount = c.camera.X_BC.translation();
   nlohmann::json j = {
@@ -36,61 +34,22 @@ nlohmann::json to_json(const EpisodeConfig& c) {
         {"sampler_params", to_json(p.sampler_params)},
         {"utility", p.utility},
         {"utility_params", to_json(p.utility_params)},
-        {"input_limits",
-         {{"f_min", p.input_limits.f_min},
-          {"f_max", p.input_limits.f_max},
-          {"w_max", p.input_limits.w_max},
-          {"min_section_time", p.input_limits.min_section_time},
-          {"max_tilt", p.input_limits.max_tilt}}},
-        {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}},
-        {"collision",
-         {{"planning_radius", cc.planning_radius},
-          {"min_check_distance", cc.min_check_distance},
-          {"no_return", cc.no_return == NoReturnPolicy::kFreeToMaxRange ? "free-to-max-range" : "occupied-at-min-range"},
-          {"max_pyramids", cc.max_pyramids},
-          {"pyramid_time_budget_s", cc.pyramid_time_budget_s},
-          {"pixel_buffer", cc.pixel_buffer}}},
-        {"budget", {{"max_candidates", p.budget.max_candidates}, {"max_time_s", p.budget.max_time_s}}}}},
+        {"velocity_limit", {{"enabled", p.velocity_limit.enabled}, {"v_max", p.velocity_limit.v_max}}}}},
       {"vehicle",
        {{"mass_kg", c.vehicle.vehicle.mass_kg},
         {"acceleration_source", to_string(c.vehicle.acceleration_source)},
         {"thrust_adaptation", to_string(c.vehicle.adaptation.mode)},
-        {"battery_capacity_Ah", c.vehicle.battery.capacity_Ah},
-        {"battery_initial_soc", c.vehicle.battery.initial_soc},
-        {"battery_internal_resistance_ohm", c.vehicle.battery.internal_resistance_ohm},
-        {"battery_auxiliary_power_W", c.vehicle.battery.auxiliary_power_W},
         {"physics_dt_s", c.vehicle.physics_dt_s},
         {"control_dt_s", c.vehicle.control_dt_s}}},
       {"yaw", {{"mode", to_string(c.yaw.mode)}, {"fixed_yaw_rad", c.yaw.fixed_yaw_rad}}},
-      {"camera",
-       {{"width", k.width},
-        {"height", k.height},
-        {"fx", k.fx},
-        {"fy", k.fy},
-        {"cx", k.cx},
-        {"cy", k.cy},
-        {"min_range", k.min_range},
-        {"max_range", k.max_range},
-        {"mount_p_BC", {mount.x(), mount.y(), mount.z()}},
-        {"noise", n.kind == DepthNoise::Kind::kOff ? "off" : "stereo"},
-        {"sigma_disparity_px", n.sigma_disparity_px},
-        {"baseline_m", n.baseline_m},
-        {"dropout_probability", n.dropout_probability}}},
-      {"settings",
-       {{"time_limit_s", s.time_limit_s},
-        {"camera_rate_hz", s.camera_rate_hz},
-        {"camera_latency_s", s.camera_latency_s},
-        {"control_rate_hz", s.control_rate_hz},
-        {"physical_radius_m", s.physical_radius_m},
-        {"stop_planning_radius_m", s.stop_planning_radius_m},
-        {"goal_tolerance_m", s.goal_tolerance_m},
-        {"goal_speed_mps", s.goal_speed_mps},
-        {"min_tail_time_s", s.min_tail_time_s},
-        {"bounds_margin_m", s.bounds_margin_m},
-        {"record_frames", s.record_frames}}}};
-  // Written only when used, so that existing suites' provenance stays as it was.
-  if (s.planner_latency != PlannerLatencyMode::kNone) j["settings"]["planner_latency"] = to_string(s.planner_latency);
-  if (p.budget.max_model_time_s != -1.0) j["planner"]["budget"]["max_model_time_s"] = p.budget.max_model_time_s;
+      {"camera", {{"mount_p_BC", {mount.x(), mount.y(), mount.z()}}}}};
+  write_fields(j["planner"]["input_limits"], p.input_limits);
+  write_fields(j["planner"]["collision"], p.collision);
+  write_fields(j["planner"]["budget"], p.budget);
+  write_fields(j["vehicle"], c.vehicle.battery, "battery_");
+  write_fields(j["camera"], c.camera.intrinsics);
+  write_fields(j["camera"], c.camera.noise);
+  write_fields(j["settings"], s);
   if (p.platform) j["planner"]["platform"] = to_json(*p.platform);
   return j;
 }

@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "bench/harness/config_fields.hpp"
 #include "bench/harness/platform_profile_json.hpp"
 #include "bench/harness/suite.hpp"
 #include "bench/harness/suite_sweep.hpp"
@@ -32,9 +33,7 @@ std::string format_number(double x) {
 using Rule = bool (*)(double);
 bool positive(double x) { return std::isfinite(x) && x > 0; }
 bool non_negative(double x) { return std::isfinite(x) && x >= 0; }
-bool probability(double x) { return x >= 0 && x <= 1; }
 bool finite(double x) { return std::isfinite(x); }
-bool positive_or_minus_one(double x) { return x == -1.0 || positive(x); }
 
 double number(const YamlValue& v, Rule ok, const char* rule) {
   const double x = v.as_number();
@@ -74,12 +73,6 @@ auto parse_enum(const YamlValue& v, F&& from_string) {
   }
 }
 
-NoReturnPolicy no_return_from_string(const std::string& s) {
-  if (s == "free-to-max-range") return NoReturnPolicy::kFreeToMaxRange;
-  if (s == "occupied-at-min-range") return NoReturnPolicy::kOccupiedAtMinRange;
-  throw std::invalid_argument("unknown no_return policy '" + s + "'; valid: free-to-max-range, occupied-at-min-range");
-}
-
 bool velocity_check_from_string(const std::string& s) {
   if (s == "per-axis") return true;
   if (s == "off") return false;
@@ -93,48 +86,35 @@ const YamlValue& blame(const Opt& first, const Opt& second) { return first ? *fi
 // --- episode ----------------------------------------------------------------
 
 void parse_camera(const YamlValue& section, DepthCameraSpec& cam) {
-  const YamlMap m(section, {"width", "height", "fx", "fy", "cx", "cy", "min_range", "max_range", "noise",
-                            "sigma_disparity_px", "baseline_m", "dropout_probability"});
+  const YamlMap m(section, joined_keys({fields::suite_keys<PinholeIntrinsics>(), fields::suite_keys<DepthNoise>()}));
   PinholeIntrinsics& K = cam.intrinsics;
-  const Opt width = m.get("width"), height = m.get("height");
-  // A new resolution alone keeps the field of view: fx, cx (fy, cy) scale with it.
+  const PinholeIntrinsics before = K;
+  read_fields(m, K);
+  const Opt width = m.get("width"), height = m.get("height"), cx = m.get("cx"), cy = m.get("cy");
+  // A new resolution alone keeps the field of view: fx, cx (fy, cy) not given scale with it.
   if (width) {
-    const double scale = static_cast<double>(integer(*width, 1, 16384)) / K.width;
-    K.width = static_cast<int>(width->as_integer());
-    K.fx *= scale;
-    K.cx *= scale;
+    const double scale = static_cast<double>(K.width) / before.width;
+    if (!m.get("fx")) K.fx = before.fx * scale;
+    if (!cx) K.cx = before.cx * scale;
   }
   if (height) {
-    const double scale = static_cast<double>(integer(*height, 1, 16384)) / K.height;
-    K.height = static_cast<int>(height->as_integer());
-    K.fy *= scale;
-    K.cy *= scale;
+    const double scale = static_cast<double>(K.height) / before.height;
+    if (!m.get("fy")) K.fy = before.fy * scale;
+    if (!cy) K.cy = before.cy * scale;
   }
-  read_number(m, "fx", K.fx, positive, "must be finite and > 0 [px]");
-  read_number(m, "fy", K.fy, positive, "must be finite and > 0 [px]");
-  const Opt cx = read_number(m, "cx", K.cx, finite, "must be finite [px]");
-  const Opt cy = read_number(m, "cy", K.cy, finite, "must be finite [px]");
   if ((cx || width) && !(K.cx >= 0 && K.cx <= K.width)) blame(cx, width).fail("cx must be in [0, width]");
   if ((cy || height) && !(K.cy >= 0 && K.cy <= K.height)) blame(cy, height).fail("cy must be in [0, height]");
-  const Opt min_range = read_number(
-      m, "min_range", K.min_range, [](double x) { return x >= 0.001 && x < 65.535; }, "must be in [0.001, 65.535) [m]");
-  const Opt max_range = read_number(
-      m, "max_range", K.max_range, [](double x) { return x > 0 && x <= 65.535; }, "must be in (0, 65.535] [m]");
+  // The depth image's uint16 millimetres hold 1 mm .. 65.535 m (DepthCameraSpec::validate).
+  const Opt min_range = m.get("min_range"), max_range = m.get("max_range");
+  if (min_range && !(K.min_range >= 0.001 && K.min_range < 65.535)) min_range->fail("must be in [0.001, 65.535) [m]");
+  if (max_range && !(K.max_range <= 65.535)) max_range->fail("must be in (0, 65.535] [m]");
   if ((min_range || max_range) && !(K.max_range > K.min_range))
     blame(max_range, min_range).fail("max_range must be > min_range");
-  if (const Opt v = m.get("noise")) cam.noise.kind = parse_enum(*v, DepthNoise::parse_kind);
-  read_number(m, "sigma_disparity_px", cam.noise.sigma_disparity_px, non_negative, "must be finite and >= 0 [px]");
-  read_number(m, "baseline_m", cam.noise.baseline_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "dropout_probability", cam.noise.dropout_probability, probability, "must be in [0, 1]");
+  read_fields(m, cam.noise);
 }
 
 void parse_battery(const YamlValue& section, BatteryParams& b) {
-  const YamlMap m(section, {"capacity_Ah", "initial_soc", "internal_resistance_ohm", "auxiliary_power_W"});
-  read_number(m, "capacity_Ah", b.capacity_Ah, positive, "must be finite and > 0 [A h]");
-  read_number(
-      m, "initial_soc", b.initial_soc, [](double x) { return x > 0 && x <= 1; }, "must be in (0, 1]");
-  read_number(m, "internal_resistance_ohm", b.internal_resistance_ohm, non_negative, "must be finite and >= 0 [ohm]");
-  read_number(m, "auxiliary_power_W", b.auxiliary_power_W, non_negative, "must be finite and >= 0 [W]");
+  read_fields(YamlMap(section, fields::suite_keys<BatteryParams>()), b);
 }
 
 /// A goal distance and where it was given.
@@ -144,32 +124,15 @@ struct GoalDistance {
 };
 
 void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<GoalDistance>& goal) {
-  const YamlMap m(section, {"time_limit_s", "goal_distance", "camera_rate_hz", "control_rate_hz", "camera_latency_s",
-                            "physical_radius_m", "stop_planning_radius_m", "goal_tolerance_m", "goal_speed_mps",
-                            "min_tail_time_s", "bounds_margin_m", "record_frames", "camera", "battery",
-                            "planner_latency"});
+  const YamlMap m(section, joined_keys({fields::suite_keys<EpisodeSettings>(), {"goal_distance", "camera", "battery"}}));
   EpisodeSettings& s = c.settings;
-  read_number(
-      m, "time_limit_s", s.time_limit_s, [](double x) { return positive(x) && x <= EpisodeSettings::kMaxTimeLimitS; },
-      "must be in (0, 3600] [s]");
+  read_fields(m, s);
   if (const Opt v = m.get("goal_distance")) goal = GoalDistance{number(*v, positive, "must be finite and > 0 [m]"), *v};
-  const Opt camera_rate = read_number(m, "camera_rate_hz", s.camera_rate_hz, positive, "must be finite and > 0 [Hz]");
-  const Opt control_rate = read_number(
-      m, "control_rate_hz", s.control_rate_hz, [](double x) { return x > 0 && x <= 1000; }, "must be in (0, 1000] [Hz]");
+  const Opt camera_rate = m.get("camera_rate_hz"), control_rate = m.get("control_rate_hz");
   if ((camera_rate || control_rate) && !(s.camera_rate_hz <= s.control_rate_hz))
     blame(camera_rate, control_rate).fail("camera_rate_hz must be <= control_rate_hz (" +
                                           format_number(s.control_rate_hz) + ")");
   if (control_rate) c.vehicle.control_dt_s = 1.0 / s.control_rate_hz;
-  read_number(
-      m, "camera_latency_s", s.camera_latency_s, [](double x) { return x >= 0 && x < 1; }, "must be in [0, 1) [s]");
-  read_number(m, "physical_radius_m", s.physical_radius_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "stop_planning_radius_m", s.stop_planning_radius_m, non_negative, "must be finite and >= 0 [m]");
-  read_number(m, "goal_tolerance_m", s.goal_tolerance_m, positive, "must be finite and > 0 [m]");
-  read_number(m, "goal_speed_mps", s.goal_speed_mps, positive, "must be finite and > 0 [m/s]");
-  read_number(m, "min_tail_time_s", s.min_tail_time_s, non_negative, "must be finite and >= 0 [s]");
-  read_number(m, "bounds_margin_m", s.bounds_margin_m, positive, "must be finite and > 0 [m]");
-  if (const Opt v = m.get("record_frames")) s.record_frames = v->as_bool();
-  if (const Opt v = m.get("planner_latency")) s.planner_latency = parse_enum(*v, planner_latency_mode_from_string);
   if (const Opt v = m.get("camera")) parse_camera(*v, c.camera);
   if (const Opt v = m.get("battery")) parse_battery(*v, c.vehicle.battery);
 }
@@ -177,9 +140,8 @@ void parse_episode(const YamlValue& section, EpisodeConfig& c, std::optional<Goa
 // --- planner ----------------------------------------------------------------
 
 void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesystem::path& suite_dir) {
-  const YamlMap m(section, {"candidates", "max_time_s", "max_model_time_s", "platform", "planning_radius",
-                            "min_check_distance", "no_return", "max_pyramids", "pixel_buffer", "fov_clearance",
-                            "f_min", "f_max", "w_max", "min_section_time", "max_tilt"});
+  const YamlMap m(section, joined_keys({{"platform"}, fields::suite_keys<PlannerBudget>(),
+                                       fields::suite_keys<CollisionCheckerConfig>(), fields::suite_keys<InputLimits>()}));
   if (const Opt v = m.get("platform")) {
     try {
       p.platform = load_platform_profile(find_platform_profile(v->as_string(), suite_dir));
@@ -187,41 +149,19 @@ void parse_planner(const YamlValue& section, PlannerConfig& p, const std::filesy
       v->fail(e.what());
     }
   }
-  const Opt max_model = read_number(m, "max_model_time_s", p.budget.max_model_time_s, positive_or_minus_one,
-                                    "must be finite and > 0, or -1 (off) [s]");
+  read_fields(m, p.budget);
+  const Opt candidates = m.get("candidates"), max_time = m.get("max_time_s"), max_model = m.get("max_model_time_s");
   if (max_model && p.budget.max_model_time_s > 0 && !p.platform)
     max_model->fail("needs a platform to model the time on (planner.platform, e.g. xavier)");
-  const Opt candidates = m.get("candidates");
-  if (candidates) {
-    const std::int64_t n = integer(*candidates, -1, EpisodeConfig::kMaxCandidates);
-    if (n == 0) candidates->fail("must be >= 1 (or -1: no candidate limit, with max_time_s)");
-    p.budget.max_candidates = static_cast<int>(n);
-  }
-  const Opt max_time =
-      read_number(m, "max_time_s", p.budget.max_time_s, positive_or_minus_one, "must be finite and > 0, or -1 (off)");
   if ((candidates || max_time || max_model) && p.budget.max_candidates == -1 && p.budget.max_time_s == -1.0 &&
       p.budget.max_model_time_s == -1.0)
     (candidates ? *candidates : max_time ? *max_time : *max_model)
         .fail("candidates, max_time_s and max_model_time_s may not all be -1 (no budget)");
-  CollisionCheckerConfig& cc = p.collision;
-  read_number(m, "planning_radius", cc.planning_radius, positive, "must be finite and > 0 [m]");
-  read_number(m, "min_check_distance", cc.min_check_distance, positive, "must be finite and > 0 [m]");
-  if (const Opt v = m.get("no_return")) cc.no_return = parse_enum(*v, no_return_from_string);
-  if (const Opt v = m.get("max_pyramids")) {
-    const std::int64_t n = integer(*v, -1, 1'000'000);
-    if (n == 0) v->fail("must be >= 1 (or -1: no limit)");
-    cc.max_pyramids = static_cast<int>(n);
-  }
-  read_number(
-      m, "pixel_buffer", cc.pixel_buffer, [](double x) { return x >= 0 && x < 1e4; }, "must be in [0, 1e4) [px]");
-  read_number(m, "fov_clearance", cc.fov_clearance, non_negative, "must be finite and >= 0 [m]");
+  read_fields(m, p.collision);
   InputLimits& lim = p.input_limits;
-  const Opt f_min = read_number(m, "f_min", lim.f_min, non_negative, "must be finite and >= 0 [m/s^2]");
-  const Opt f_max = read_number(m, "f_max", lim.f_max, positive, "must be finite and > 0 [m/s^2]");
+  read_fields(m, lim);
+  const Opt f_min = m.get("f_min"), f_max = m.get("f_max");
   if ((f_min || f_max) && !(lim.f_min < lim.f_max)) blame(f_max, f_min).fail("f_max must be > f_min");
-  read_number(m, "w_max", lim.w_max, positive, "must be finite and > 0 [rad/s]");
-  read_number(m, "min_section_time", lim.min_section_time, positive, "must be finite and > 0 [s]");
-  read_number(m, "max_tilt", lim.max_tilt, positive, "must be finite and > 0 [rad] (>= pi: off)");
 }
 
 // --- variants ---------------------------------------------------------------
